@@ -1,0 +1,50 @@
+//! `densest`: densest packings of hard particles from the command line.
+//!
+//! `main` only parses arguments and turns errors into a message and an exit
+//! code; each subcommand lives in its own module.
+
+mod billiards_cmd;
+mod cmd_overlap;
+mod cmd_shape;
+mod lattice_cmd;
+mod shape_file;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Densest packings of hard particles.
+#[derive(Parser, Debug)]
+#[command(name = "densest", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Exact properties of a shape file.
+    Shape(cmd_shape::ShapeArgs),
+    /// Overlap test of two shapes on a file of poses.
+    Overlap(cmd_overlap::OverlapArgs),
+    /// Densest packing of one aligned body per site of a fixed lattice.
+    Lattice(lattice_cmd::LatticeArgs),
+    /// Event-driven growing-disk packings.
+    Billiards(billiards_cmd::BilliardsArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Shape(args) => cmd_shape::run(args),
+        Command::Overlap(args) => cmd_overlap::run(args),
+        Command::Lattice(args) => lattice_cmd::run(args),
+        Command::Billiards(args) => billiards_cmd::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("densest: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

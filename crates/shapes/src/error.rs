@@ -1,0 +1,108 @@
+//! The typed error returned when a boundary does not meet the shape contract.
+
+use thiserror::Error;
+
+/// Why a boundary could not be made into a [`crate::Shape`].
+///
+/// Edge numbers are 1-based positions in the list the caller gave, so a
+/// message can point at the line a user wrote.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ShapeError {
+    /// The boundary has too few edges to enclose an area.
+    #[error("the boundary needs at least 2 edges (a closed curve), got {0}")]
+    TooFewEdges(usize),
+    /// A coordinate or radius is NaN or infinite.
+    #[error("edge {edge}: {field} is not a finite number")]
+    NonFinite {
+        /// 1-based edge number.
+        edge: usize,
+        /// Which number.
+        field: &'static str,
+    },
+    /// An edge has (numerically) zero length.
+    #[error("edge {edge} has zero length (from and to coincide)")]
+    ZeroLength {
+        /// 1-based edge number.
+        edge: usize,
+    },
+    /// An arc's radius is not positive.
+    #[error("edge {edge}: arc radius must be positive, got {radius}")]
+    BadRadius {
+        /// 1-based edge number.
+        edge: usize,
+        /// The radius given.
+        radius: f64,
+    },
+    /// An arc's end point is not on its circle.
+    #[error(
+        "edge {edge}: arc end point {which} is at distance {distance} from the centre, not the radius {radius}"
+    )]
+    OffCircle {
+        /// 1-based edge number.
+        edge: usize,
+        /// `from` or `to`.
+        which: &'static str,
+        /// Distance of that point from the centre.
+        distance: f64,
+        /// The arc's radius.
+        radius: f64,
+    },
+    /// An arc's chord is longer than its diameter.
+    #[error("edge {edge}: an arc of radius {radius} cannot span a chord of length {chord}")]
+    ChordTooLong {
+        /// 1-based edge number.
+        edge: usize,
+        /// Radius given.
+        radius: f64,
+        /// Distance between the end points.
+        chord: f64,
+    },
+    /// Consecutive edges do not meet.
+    #[error("the boundary is open: edge {edge} ends at ({x}, {y}) but edge {next} starts {gap} away")]
+    Open {
+        /// 1-based edge number.
+        edge: usize,
+        /// The edge that should start where `edge` ends.
+        next: usize,
+        /// End point x.
+        x: f64,
+        /// End point y.
+        y: f64,
+        /// Distance between the two points.
+        gap: f64,
+    },
+    /// Two edges of the boundary touch or cross.
+    #[error("the boundary intersects itself: edges {a} and {b} meet")]
+    SelfIntersecting {
+        /// 1-based edge number.
+        a: usize,
+        /// 1-based edge number.
+        b: usize,
+    },
+    /// The boundary runs clockwise.
+    #[error("the boundary runs clockwise (signed area {area}); list the edges counter-clockwise")]
+    Clockwise {
+        /// Signed area found.
+        area: f64,
+    },
+    /// A spike is not attached to the boundary or enters the body.
+    #[error("spike {spike}: {problem}")]
+    BadSpike {
+        /// 1-based spike number.
+        spike: usize,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
+    /// A family parameter is outside its range.
+    #[error("{family}: parameter {param} = {value} is outside its range {range}")]
+    ParameterOutOfRange {
+        /// Family name.
+        family: &'static str,
+        /// Parameter name.
+        param: &'static str,
+        /// Value given.
+        value: f64,
+        /// Allowed range, in words.
+        range: &'static str,
+    },
+}
