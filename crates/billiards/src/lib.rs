@@ -1,0 +1,1 @@
+//! Event-driven growing-disk packings (being built).

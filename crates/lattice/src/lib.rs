@@ -1,0 +1,1 @@
+//! Fixed-lattice packing fractions (being built).
