@@ -16,6 +16,18 @@ pub fn cross(a: Vec2, b: Vec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
+/// `θ − sin θ`, accurate also for small `θ` where the difference cancels
+/// (it is the circular-segment area `r²(θ − sin θ)/2` up to the factor).
+pub fn theta_minus_sin(theta: f64) -> f64 {
+    if theta.abs() < 0.1 {
+        // θ³/3! − θ⁵/5! + θ⁷/7! − θ⁹/9! + θ¹¹/11!: error below 1e-17 relative here.
+        let t2 = theta * theta;
+        theta * t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0 * (1.0 - t2 / 110.0))))
+    } else {
+        theta - theta.sin()
+    }
+}
+
 /// A straight line segment from `from` to `to`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment {
@@ -151,7 +163,10 @@ impl Edge {
         match self {
             Edge::Segment(s) => cross(s.from, s.to),
             Edge::Spike(_) => 0.0,
-            Edge::Arc(a) => cross(a.center, a.to - a.from) + a.radius * a.radius * a.sweep,
+            // Triangle (origin, from, to) plus the circular segment between
+            // chord and arc; equal to `c × (to − from) + r² θ` but without
+            // its cancellation for nearly straight arcs.
+            Edge::Arc(a) => cross(a.from, a.to) + a.radius * a.radius * theta_minus_sin(a.sweep),
         }
     }
 
@@ -166,7 +181,7 @@ impl Edge {
                 let tri = tri_area * (a.from + a.to) / 3.0;
                 let s = a.sweep;
                 let r = a.radius;
-                let seg_area = 0.5 * r * r * (s - s.sin());
+                let seg_area = 0.5 * r * r * theta_minus_sin(s);
                 // Centroid of the circular segment lies on the bisector at
                 // distance 4 r sin³(s/2) / (3 (s − sin s)) from the centre.
                 let half = 0.5 * s;

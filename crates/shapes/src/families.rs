@@ -2,7 +2,7 @@
 //! parameter. Each returns a [`Shape`] centred on its area centroid, in the
 //! orientation the checks rely on.
 
-use crate::edge::{Arc, Edge, Segment, Vec2};
+use crate::edge::{Arc, Edge, Segment, Vec2, theta_minus_sin};
 use crate::error::ShapeError;
 use crate::shape::Shape;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -198,7 +198,7 @@ pub mod area {
         }
         // circular segment on a chord of √3: (r²/2)(θ − sin θ), θ = 2 asin(√3/(2r))
         let theta = 2.0 * (3f64.sqrt() / (2.0 * r)).asin();
-        let seg = 0.5 * r * r * (theta - theta.sin());
+        let seg = 0.5 * r * r * theta_minus_sin(theta);
         if k > 0.0 { tri + 3.0 * seg } else { tri - 3.0 * seg }
     }
 
@@ -210,7 +210,7 @@ pub mod area {
         }
         let r = 1.0 / k.abs();
         let theta = 2.0 * (1.0 / r).asin();
-        let seg = 0.5 * r * r * (theta - theta.sin());
+        let seg = 0.5 * r * r * theta_minus_sin(theta);
         if k > 0.0 { half + seg } else { half - seg }
     }
 }

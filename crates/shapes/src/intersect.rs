@@ -71,7 +71,8 @@ fn segment_arc(p1: Vec2, p2: Vec2, a: &Arc) -> Points {
         return out;
     }
     // A line tangent to rounding error meets the circle in one point.
-    let half = if (h.abs() - a.radius).abs() <= snap { 0.0 } else { (a.radius * a.radius - h * h).max(0.0).sqrt() };
+    let half =
+        if (h.abs() - a.radius).abs() <= snap { 0.0 } else { (a.radius * a.radius - h * h).max(0.0).sqrt() };
     for t in [tc - half, tc + half] {
         if (0.0..=len).contains(&t) {
             let x = p1 + t * u;

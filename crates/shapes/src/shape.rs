@@ -12,6 +12,10 @@ use std::f64::consts::PI;
 /// much times the boundary's size (they are then snapped together).
 pub const CLOSURE_TOLERANCE: f64 = 1e-9;
 
+/// Relative size below which an edge counts as zero-length and two edges of
+/// one boundary count as touching (rounding error of unit-size geometry).
+pub const DEGENERATE_TOLERANCE: f64 = 1e-12;
+
 /// How the overlap test treats a shape: the fastest exact method it admits.
 #[derive(Clone, Debug)]
 pub enum Collider {
@@ -95,8 +99,9 @@ impl Shape {
             .fold(0.0f64, f64::max)
             .max(f64::MIN_POSITIVE);
         let tol = CLOSURE_TOLERANCE * size;
+        let degenerate = DEGENERATE_TOLERANCE * size;
         for (i, e) in boundary.iter().enumerate() {
-            check_edge(i + 1, e, tol)?;
+            check_edge(i + 1, e, tol, degenerate)?;
         }
         // Closure: each edge ends where the next begins; snap them together.
         for i in 0..n {
@@ -109,7 +114,7 @@ impl Shape {
             }
             boundary[j] = with_start(&boundary[j], end);
         }
-        check_simple(&boundary, tol)?;
+        check_simple(&boundary, degenerate)?;
         let twice_area: f64 = boundary.iter().map(Edge::twice_area_term).sum();
         let area = 0.5 * twice_area;
         if area <= 0.0 {
@@ -222,6 +227,13 @@ impl Shape {
     pub fn is_centrally_symmetric(&self) -> bool {
         self.centrally_symmetric
     }
+    /// Whether the area centroid, recomputed from the stored boundary, is the
+    /// origin (to rounding error).
+    pub fn centroid_is_origin(&self) -> bool {
+        let m: Vec2 = self.boundary.iter().map(Edge::first_moment_term).sum();
+        (m / self.area).norm() <= 1e-12 * self.circumradius
+    }
+
     /// Which overlap method applies.
     pub fn collider(&self) -> &Collider {
         &self.collider
@@ -285,7 +297,7 @@ fn check_finite(boundary: &[Edge]) -> Result<(), ShapeError> {
     Ok(())
 }
 
-fn check_edge(edge: usize, e: &Edge, tol: f64) -> Result<(), ShapeError> {
+fn check_edge(edge: usize, e: &Edge, tol: f64, degenerate: f64) -> Result<(), ShapeError> {
     let chord = (e.to() - e.from()).norm();
     if let Edge::Arc(a) = e {
         if a.radius <= 0.0 {
@@ -300,10 +312,10 @@ fn check_edge(edge: usize, e: &Edge, tol: f64) -> Result<(), ShapeError> {
                 return Err(ShapeError::OffCircle { edge, which, distance, radius: a.radius });
             }
         }
-        if a.sweep.abs() * a.radius <= tol {
+        if a.sweep.abs() * a.radius <= degenerate {
             return Err(ShapeError::ZeroLength { edge });
         }
-    } else if chord <= tol {
+    } else if chord <= degenerate {
         return Err(ShapeError::ZeroLength { edge });
     }
     Ok(())
@@ -357,14 +369,49 @@ fn check_simple(boundary: &[Edge], tol: f64) -> Result<(), ShapeError> {
             if folds_back(first, second) {
                 return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
             }
-            for p in edge_intersections(a, b) {
-                if (p - shared).norm() > tol {
+            if let Some(p) = second_meeting_point(a, b, shared) {
+                let scale = tol.max(DEGENERATE_TOLERANCE * edge_radius(a).max(edge_radius(b)));
+                let on_both = a.distance_to(p) <= scale && b.distance_to(p) <= scale;
+                if on_both && (p - shared).norm() > scale {
                     return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
                 }
             }
         }
     }
     Ok(())
+}
+
+/// Radius of curvature of an edge (zero for straight ones).
+fn edge_radius(e: &Edge) -> f64 {
+    match e {
+        Edge::Arc(a) => a.radius,
+        _ => 0.0,
+    }
+}
+
+/// Where the curves of two edges that share the point `v` meet again, in a
+/// form that stays accurate for nearly straight arcs: the second meeting of
+/// two circles through `v` is `v` reflected in their line of centres; of a
+/// line through `v` and a circle, `v + t u` with `t = −2 (v − c)·u`.
+fn second_meeting_point(a: &Edge, b: &Edge, v: Vec2) -> Option<Vec2> {
+    let line_dir = |e: &Edge| (e.to() - e.from()).normalize();
+    match (a, b) {
+        (Edge::Arc(p), Edge::Arc(q)) => {
+            let d = q.center - p.center;
+            if d.norm() == 0.0 {
+                return None;
+            }
+            let u = d.normalize();
+            let w = v - p.center;
+            let foot = p.center + u * w.dot(&u);
+            Some(2.0 * foot - v)
+        }
+        (Edge::Arc(p), line) | (line, Edge::Arc(p)) => {
+            let u = line_dir(line);
+            Some(v - 2.0 * (v - p.center).dot(&u) * u)
+        }
+        _ => None,
+    }
 }
 
 /// Whether `second` runs back along `first` from their shared point: the
