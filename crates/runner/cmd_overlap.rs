@@ -28,7 +28,8 @@ pub struct OverlapArgs {
 /// Reads a pose file: `dx,dy,dtheta` per line; blank lines and `#` comments
 /// are skipped.
 pub fn read_poses(path: &Path) -> Result<Vec<Pose>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the pose file", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the pose file", path.display()))?;
     let mut poses = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -41,11 +42,9 @@ pub fn read_poses(path: &Path) -> Result<Vec<Pose>> {
         }
         let mut v = [0.0; 3];
         for (slot, (text, name)) in v.iter_mut().zip(nums.iter().zip(["dx", "dy", "dtheta"])) {
-            *slot = text
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| anyhow!("{}: line {}: {name} = {text:?} is not a finite number", path.display(), i + 1))?;
+            *slot = text.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+                anyhow!("{}: line {}: {name} = {text:?} is not a finite number", path.display(), i + 1)
+            })?;
         }
         poses.push(Pose::new(v[0], v[1], v[2]));
     }

@@ -5,8 +5,13 @@
 
 mod billiards_cmd;
 mod cmd_overlap;
+mod cmd_run;
 mod cmd_shape;
 mod lattice_cmd;
+mod packing_file;
+mod picture;
+mod reference;
+mod run_file;
 mod shape_file;
 
 use clap::{Parser, Subcommand};
@@ -24,6 +29,8 @@ struct Cli {
 enum Command {
     /// Exact properties of a shape file.
     Shape(cmd_shape::ShapeArgs),
+    /// Densest periodic packing search (ASC) from a run or shape file.
+    Run(cmd_run::RunArgs),
     /// Overlap test of two shapes on a file of poses.
     Overlap(cmd_overlap::OverlapArgs),
     /// Densest packing of one aligned body per site of a fixed lattice.
@@ -37,6 +44,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Shape(args) => cmd_shape::run(args),
         Command::Overlap(args) => cmd_overlap::run(args),
+        Command::Run(args) => cmd_run::run(args),
         Command::Lattice(args) => lattice_cmd::run(args),
         Command::Billiards(args) => billiards_cmd::run(args),
     };

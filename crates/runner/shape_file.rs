@@ -115,7 +115,9 @@ pub fn edge_from_spec(spec: &EdgeSpec) -> Edge {
     match *spec {
         EdgeSpec::Segment { from, to } => Edge::Segment(Segment { from: v(from), to: v(to) }),
         EdgeSpec::Spike { from, to } => Edge::Spike(Segment { from: v(from), to: v(to) }),
-        EdgeSpec::Arc { center, radius, from, to, ccw } => Edge::Arc(Arc::new(v(center), radius, v(from), v(to), ccw)),
+        EdgeSpec::Arc { center, radius, from, to, ccw } => {
+            Edge::Arc(Arc::new(v(center), radius, v(from), v(to), ccw))
+        }
     }
 }
 
@@ -125,7 +127,9 @@ pub fn edge_to_spec(e: &Edge) -> EdgeSpec {
     match e {
         Edge::Segment(s) => EdgeSpec::Segment { from: p(s.from), to: p(s.to) },
         Edge::Spike(s) => EdgeSpec::Spike { from: p(s.from), to: p(s.to) },
-        Edge::Arc(a) => EdgeSpec::Arc { center: p(a.center), radius: a.radius, from: p(a.from), to: p(a.to), ccw: a.ccw },
+        Edge::Arc(a) => {
+            EdgeSpec::Arc { center: p(a.center), radius: a.radius, from: p(a.from), to: p(a.to), ccw: a.ccw }
+        }
     }
 }
 
@@ -150,18 +154,25 @@ pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, f64)>> {
 
 /// Reads and builds a shape file, applying `--set` overrides.
 pub fn load_shape(path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the shape file", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the shape file", path.display()))?;
     parse_shape(&text, path, sets)
 }
 
 /// Builds a shape from the text of a shape file (`path` names it in errors).
 pub fn parse_shape(text: &str, path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
-    let file: ShapeFile = toml::from_str(text).map_err(|e| anyhow!("{}: {}", path.display(), e.to_string().trim_end()))?;
+    let file: ShapeFile =
+        toml::from_str(text).map_err(|e| anyhow!("{}: {}", path.display(), e.to_string().trim_end()))?;
     shape_from_file(file, text, path, sets)
 }
 
 /// Builds a shape from an already parsed shape table.
-pub fn shape_from_file(mut file: ShapeFile, text: &str, path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
+pub fn shape_from_file(
+    mut file: ShapeFile,
+    text: &str,
+    path: &Path,
+    sets: &[(String, f64)],
+) -> Result<LoadedShape> {
     let name = path.display().to_string();
     for (key, value) in sets {
         let span = 0..0;
@@ -212,7 +223,10 @@ pub fn shape_from_file(mut file: ShapeFile, text: &str, path: &Path, sets: &[(St
             forbid(file.w.is_some(), "w")?;
             forbid(file.k.is_some() || file.k_prime.is_some(), "k")?;
             forbid(custom_present, "edges")?;
-            let sides = file.sides.as_ref().ok_or_else(|| anyhow!("{name}: family \"regular_polygon\" needs `sides`"))?;
+            let sides = file
+                .sides
+                .as_ref()
+                .ok_or_else(|| anyhow!("{name}: family \"regular_polygon\" needs `sides`"))?;
             let n = *sides.get_ref();
             if n < 3 {
                 bail!("{name}: {}: `sides` = {n} is outside its range (integers >= 3)", at(sides.span()));
@@ -236,7 +250,8 @@ pub fn shape_from_file(mut file: ShapeFile, text: &str, path: &Path, sets: &[(St
                 (Some(_), Some(_)) => bail!("{name}: give either `k` or `k_prime`, not both"),
                 (None, Some(_)) => {
                     let (kp, line) = need_f(&file.k_prime, "k_prime")?;
-                    let k = families::curved_triangle_k_from_k_prime(kp).map_err(|e| anyhow!("{name}: {line}: {e}"))?;
+                    let k = families::curved_triangle_k_from_k_prime(kp)
+                        .map_err(|e| anyhow!("{name}: {line}: {e}"))?;
                     (k, line, vec![("k_prime".to_string(), kp)])
                 }
                 _ => {
@@ -318,7 +333,8 @@ fn custom_shape(file: &ShapeFile, text: &str, name: &str) -> Result<Shape> {
     }
     Shape::new("custom", boundary, spikes).map_err(|e| {
         use densest_shapes::ShapeError as E;
-        let edge_line = |i: usize| lines.get(i.wrapping_sub(1)).map(|l| format!("line {l}: ")).unwrap_or_default();
+        let edge_line =
+            |i: usize| lines.get(i.wrapping_sub(1)).map(|l| format!("line {l}: ")).unwrap_or_default();
         let where_ = match &e {
             E::NonFinite { edge, .. }
             | E::ZeroLength { edge }

@@ -1,1 +1,36 @@
-//! placeholder
+//! The Torquato–Jiao adaptive-shrinking-cell (ASC) search for dense periodic
+//! packings of one shape, after Atkinson, Jiao & Torquato, PRE 86, 031302
+//! (2012), Sec. III.
+//!
+//! A [`Packing`] holds a lattice cell and `N` particles in fractional
+//! coordinates; every particle meets every other one and all periodic images,
+//! its own included (so `N = 1` is a lattice packing). [`search`] alternates
+//! random particle movements with random cell strains biased to shrink the
+//! cell, adapting the sizes of both, and reports through an [`Observer`]; for
+//! convex shapes it finishes with a fine-tuning pass.
+//!
+//! The library never prints or opens files, and its random stream is passed
+//! in, so a run depends only on its inputs and seed.
+//!
+//! # Example
+//! ```
+//! use densest_asc::{random_start, search, Schedule, Silent, Stage};
+//! use densest_shapes::families;
+//! use rand::SeedableRng;
+//! let square = families::fat_cross(1.0).unwrap();
+//! let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+//! let start = random_start(&square, 1, 0.3, &mut rng);
+//! let schedule = Schedule { main: Stage { max_cycles: 300, ..Stage::default() }, fine_tune: None };
+//! let out = search(&square, start, &schedule, &mut rng, &mut Silent);
+//! assert!(out.phi > 0.9); // squares tile the plane
+//! ```
+
+mod moves;
+mod packing;
+mod search;
+mod start;
+
+pub use moves::{MoveSizes, StrainStep};
+pub use packing::{Neighbourhood, Packing, lattice_images, wrap_unit};
+pub use search::{Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, Silent, Stage, search};
+pub use start::random_start;

@@ -1,0 +1,302 @@
+//! The periodic packing state: a lattice cell, fractional positions and
+//! angles, with the basis kept Lagrange–Gauss reduced.
+
+use densest_shapes::{Pose, Shape, Vec2, overlaps};
+use nalgebra::Matrix2;
+
+/// A periodic packing of `N` copies of one shape: particle `i` sits at
+/// Cartesian position `lattice · frac[i]` with angle `angle[i]`, and every
+/// particle is repeated at all lattice translates (its own included).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Packing {
+    /// Lattice basis: columns are `λ1` and `λ2`.
+    pub lattice: Matrix2<f64>,
+    /// Fractional coordinates of the centroids, in `[0, 1)²`.
+    pub frac: Vec<Vec2>,
+    /// Angles in radians.
+    pub angle: Vec<f64>,
+}
+
+impl Packing {
+    /// Number of particles per cell.
+    pub fn len(&self) -> usize {
+        self.frac.len()
+    }
+
+    /// Whether the cell holds no particle.
+    pub fn is_empty(&self) -> bool {
+        self.frac.is_empty()
+    }
+
+    /// Cell area `|det Λ|`.
+    pub fn cell_area(&self) -> f64 {
+        self.lattice.determinant().abs()
+    }
+
+    /// Packing fraction `N · area / |det Λ|`.
+    pub fn density(&self, shape_area: f64) -> f64 {
+        self.len() as f64 * shape_area / self.cell_area()
+    }
+
+    /// Cartesian centroid of particle `i`.
+    pub fn position(&self, i: usize) -> Vec2 {
+        self.lattice * self.frac[i]
+    }
+
+    /// Wraps every fractional coordinate into `[0, 1)`.
+    pub fn wrap(&mut self) {
+        for f in &mut self.frac {
+            *f = wrap_unit(*f);
+        }
+    }
+
+    /// Replaces the basis by its Lagrange–Gauss reduction (same lattice,
+    /// shortest nearly orthogonal vectors), keeping every particle where it
+    /// is in space. Returns whether the basis changed.
+    pub fn reduce(&mut self) -> bool {
+        let mut a: Vec2 = self.lattice.column(0).into();
+        let mut b: Vec2 = self.lattice.column(1).into();
+        // Integer matrix U with [a b]_new = [a b]_old U, tracked as columns.
+        let mut ua = [1i64, 0];
+        let mut ub = [0i64, 1];
+        let mut changed = false;
+        for _ in 0..1000 {
+            if a.norm_squared() > b.norm_squared() {
+                std::mem::swap(&mut a, &mut b);
+                std::mem::swap(&mut ua, &mut ub);
+                changed = true;
+            }
+            let m = (a.dot(&b) / a.norm_squared()).round();
+            if m == 0.0 {
+                break;
+            }
+            b -= m * a;
+            let mi = m as i64;
+            ub = [ub[0] - mi * ua[0], ub[1] - mi * ua[1]];
+            changed = true;
+        }
+        if !changed {
+            return false;
+        }
+        // Keep a right-handed basis.
+        if a.x * b.y - a.y * b.x < 0.0 {
+            b = -b;
+            ub = [-ub[0], -ub[1]];
+        }
+        let u = Matrix2::new(ua[0] as f64, ub[0] as f64, ua[1] as f64, ub[1] as f64);
+        let u_inv = u.try_inverse().expect("unimodular");
+        for f in &mut self.frac {
+            *f = wrap_unit(u_inv * *f);
+        }
+        self.lattice = Matrix2::from_columns(&[a, b]);
+        true
+    }
+}
+
+/// `x mod 1` in `[0, 1)` per component.
+pub fn wrap_unit(f: Vec2) -> Vec2 {
+    let w = |x: f64| {
+        let y = x - x.floor();
+        if y >= 1.0 { 0.0 } else { y }
+    };
+    Vec2::new(w(f.x), w(f.y))
+}
+
+/// Everything the overlap checks of one packing need, cached: Cartesian
+/// positions, `(cos, sin)` of the angles and the lattice translations that can
+/// bring an image within reach.
+#[derive(Clone, Debug)]
+pub struct Neighbourhood {
+    lattice: Matrix2<f64>,
+    lattice_inv: Matrix2<f64>,
+    /// Lattice translations `Λ n` with `|n_k| ≤ K_k`, the zero one first.
+    images: Vec<Vec2>,
+    reach2: f64,
+    positions: Vec<Vec2>,
+    rotations: Vec<(f64, f64)>,
+}
+
+impl Neighbourhood {
+    /// Caches the packing for a shape whose circumradius is `circumradius`.
+    pub fn new(packing: &Packing, circumradius: f64) -> Neighbourhood {
+        let mut n = Neighbourhood {
+            lattice: packing.lattice,
+            lattice_inv: Matrix2::identity(),
+            images: Vec::new(),
+            reach2: 4.0 * circumradius * circumradius,
+            positions: (0..packing.len()).map(|i| packing.position(i)).collect(),
+            rotations: packing.angle.iter().map(|a| (a.cos(), a.sin())).collect(),
+        };
+        n.set_lattice(packing.lattice, circumradius);
+        n
+    }
+
+    /// Switches to another lattice (particles follow in fractional terms:
+    /// call [`Neighbourhood::set_positions`] afterwards).
+    pub fn set_lattice(&mut self, lattice: Matrix2<f64>, circumradius: f64) {
+        self.lattice = lattice;
+        self.lattice_inv = lattice.try_inverse().unwrap_or_else(Matrix2::identity);
+        self.images = lattice_images(&lattice, 2.0 * circumradius);
+    }
+
+    /// Recomputes the cached positions from the packing.
+    pub fn set_positions(&mut self, packing: &Packing) {
+        for i in 0..packing.len() {
+            self.positions[i] = self.lattice * packing.frac[i];
+        }
+    }
+
+    /// Updates the cache for particle `i`.
+    pub fn set_particle(&mut self, i: usize, position: Vec2, cos: f64, sin: f64) {
+        self.positions[i] = position;
+        self.rotations[i] = (cos, sin);
+    }
+
+    /// Cartesian position of particle `i`.
+    pub fn position(&self, i: usize) -> Vec2 {
+        self.positions[i]
+    }
+
+    /// `(cos, sin)` of particle `i`'s angle.
+    pub fn rotation(&self, i: usize) -> (f64, f64) {
+        self.rotations[i]
+    }
+
+    /// The shortest periodic displacement from `from` to `to`, up to the
+    /// image offsets this neighbourhood enumerates.
+    #[inline]
+    fn base_displacement(&self, from: Vec2, to: Vec2) -> Vec2 {
+        let mut f = self.lattice_inv * (to - from);
+        f.x -= f.x.round();
+        f.y -= f.y.round();
+        self.lattice * f
+    }
+
+    /// Whether particle `i`, placed at `(p, c, s)` instead of its cached
+    /// pose, overlaps any particle or periodic image (its own included).
+    #[inline]
+    pub fn particle_overlaps(&self, shape: &Shape, i: usize, p: Vec2, c: f64, s: f64) -> bool {
+        for j in 0..self.positions.len() {
+            let (pj, (cj, sj)) = if j == i { (p, (c, s)) } else { (self.positions[j], self.rotations[j]) };
+            let base = self.base_displacement(p, pj);
+            for (k, img) in self.images.iter().enumerate() {
+                if j == i && k == 0 {
+                    continue;
+                }
+                let d = base + img;
+                if d.norm_squared() >= self.reach2 {
+                    continue;
+                }
+                let pose = Pose::relative(Vec2::zeros(), c, s, d, cj, sj);
+                if overlaps(shape, shape, &pose) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// Whether any pair of particles (or any particle and an image of
+    /// itself) overlaps.
+    pub fn any_overlap(&self, shape: &Shape) -> bool {
+        (0..self.positions.len()).any(|i| self.pairs_from_overlap(shape, i))
+    }
+
+    /// Overlaps of particle `i` with particles `j ≥ i` and their images.
+    fn pairs_from_overlap(&self, shape: &Shape, i: usize) -> bool {
+        let (p, (c, s)) = (self.positions[i], self.rotations[i]);
+        for j in i..self.positions.len() {
+            let (pj, (cj, sj)) = (self.positions[j], self.rotations[j]);
+            let base = self.base_displacement(p, pj);
+            for (k, img) in self.images.iter().enumerate() {
+                if j == i && k == 0 {
+                    continue;
+                }
+                let d = base + img;
+                if d.norm_squared() >= self.reach2 {
+                    continue;
+                }
+                if overlaps(shape, shape, &Pose::relative(Vec2::zeros(), c, s, d, cj, sj)) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// Calls `f(i, j, pose)` for every pair within reach (each unordered pair
+    /// once, self-images once per ±n pair), with `pose` placing `j`'s image in
+    /// `i`'s frame.
+    pub fn for_each_pair(&self, mut f: impl FnMut(usize, usize, Pose)) {
+        let n = self.positions.len();
+        for i in 0..n {
+            let (p, (c, s)) = (self.positions[i], self.rotations[i]);
+            for j in i..n {
+                let (pj, (cj, sj)) = (self.positions[j], self.rotations[j]);
+                let base = self.base_displacement(p, pj);
+                for (k, img) in self.images.iter().enumerate() {
+                    if j == i && (k == 0 || !first_of_pair(img)) {
+                        continue;
+                    }
+                    let d = base + img;
+                    if d.norm_squared() >= self.reach2 {
+                        continue;
+                    }
+                    f(i, j, Pose::relative(Vec2::zeros(), c, s, d, cj, sj));
+                }
+            }
+        }
+    }
+}
+
+/// Of the two self-images `±v`, whether `v` is the one to keep.
+fn first_of_pair(v: &Vec2) -> bool {
+    v.x > 0.0 || (v.x == 0.0 && v.y > 0.0)
+}
+
+/// Lattice translations that can bring two points of the cell (whose
+/// fractional difference is already reduced to `[-1/2, 1/2]²`) within
+/// `reach` of each other: `Λ n` for `|n_1| ≤ reach·|λ2|/det + 1/2` and
+/// likewise for `n_2` (Cramer's rule). The zero translation comes first.
+pub fn lattice_images(lattice: &Matrix2<f64>, reach: f64) -> Vec<Vec2> {
+    let a: Vec2 = lattice.column(0).into();
+    let b: Vec2 = lattice.column(1).into();
+    let det = lattice.determinant().abs();
+    let k1 = (reach * b.norm() / det + 0.5).ceil() as i64;
+    let k2 = (reach * a.norm() / det + 0.5).ceil() as i64;
+    let mut out = vec![Vec2::zeros()];
+    for n1 in -k1..=k1 {
+        for n2 in -k2..=k2 {
+            if n1 != 0 || n2 != 0 {
+                out.push(a * n1 as f64 + b * n2 as f64);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reduction_keeps_the_lattice_and_the_particles() {
+        let lattice = Matrix2::from_columns(&[Vec2::new(1.0, 0.1), Vec2::new(7.3, 1.2)]);
+        let mut p =
+            Packing { lattice, frac: vec![Vec2::new(0.3, 0.6), Vec2::new(0.9, 0.05)], angle: vec![0.0, 1.0] };
+        let before: Vec<Vec2> = (0..2).map(|i| p.position(i)).collect();
+        let area = p.cell_area();
+        assert!(p.reduce());
+        assert!((p.cell_area() - area).abs() < 1e-12);
+        let a: Vec2 = p.lattice.column(0).into();
+        let b: Vec2 = p.lattice.column(1).into();
+        assert!(a.norm() <= b.norm() + 1e-12);
+        assert!(2.0 * a.dot(&b).abs() <= a.norm_squared() + 1e-12);
+        for (i, q) in before.iter().enumerate() {
+            // Same point modulo the lattice.
+            let f = p.lattice.try_inverse().unwrap() * (p.position(i) - q);
+            assert!((f.x - f.x.round()).abs() < 1e-9 && (f.y - f.y.round()).abs() < 1e-9);
+        }
+        assert!(!p.reduce());
+    }
+}

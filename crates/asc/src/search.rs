@@ -1,0 +1,331 @@
+//! The adaptive-shrinking-cell search (Atkinson, Jiao & Torquato 2012,
+//! Sec. III): cycles of random particle movements and random cell strains
+//! biased to shrink the cell, followed for convex shapes by a fine-tuning
+//! pass from the best packing found.
+
+use crate::moves::{MoveSizes, StrainStep};
+use crate::packing::{Neighbourhood, Packing};
+use densest_shapes::{Shape, Vec2};
+use nalgebra::Matrix2;
+use rand::Rng;
+
+/// Parameters of one ASC stage.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stage {
+    /// Trial movements per particle per cycle (the paper uses ≥ 500).
+    pub moves_per_particle: usize,
+    /// Upper bound on the number of cycles.
+    pub max_cycles: usize,
+    /// Probability that a trial movement is a rotation (else a translation).
+    pub rotation_probability: f64,
+    /// Acceptance rate the movement sizes are steered towards.
+    pub target_acceptance: f64,
+    /// Initial maximum translation, in units of the circumradius.
+    pub translation: f64,
+    /// Initial maximum rotation, radians.
+    pub rotation: f64,
+    /// Random-strain settings.
+    pub strain: StrainStep,
+    /// Stop when the best density has grown by less than `convergence_tol`
+    /// (relative) over the last `convergence_window` cycles.
+    pub convergence_window: usize,
+    /// See `convergence_window`.
+    pub convergence_tol: f64,
+}
+
+impl Default for Stage {
+    fn default() -> Stage {
+        Stage {
+            moves_per_particle: 100,
+            max_cycles: 20_000,
+            rotation_probability: 0.5,
+            target_acceptance: 0.4,
+            translation: 0.2,
+            rotation: 0.3,
+            strain: StrainStep::default(),
+            convergence_window: 400,
+            convergence_tol: 1e-9,
+        }
+    }
+}
+
+/// The whole schedule: the main search and, for convex shapes, fine-tuning.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Schedule {
+    /// The main compression.
+    pub main: Stage,
+    /// Fine-tuning from the best packing (convex shapes only; `None` skips it).
+    pub fine_tune: Option<FineTune>,
+}
+
+impl Default for Schedule {
+    fn default() -> Schedule {
+        Schedule { main: Stage::default(), fine_tune: Some(FineTune::default()) }
+    }
+}
+
+/// Fine-tuning: restart from the best packing with the cell expanded by
+/// `expansion` (relative, per length) and movements and strains scaled down.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FineTune {
+    /// Relative expansion of the cell's lengths before restarting.
+    pub expansion: f64,
+    /// The stage to run (with small movements and strains).
+    pub stage: Stage,
+}
+
+impl Default for FineTune {
+    fn default() -> FineTune {
+        FineTune {
+            expansion: 1e-6,
+            stage: Stage {
+                translation: 1e-4,
+                rotation: 1e-4,
+                strain: StrainStep { max: 1e-5, ..StrainStep::default() },
+                max_cycles: 5_000,
+                convergence_window: 300,
+                ..Stage::default()
+            },
+        }
+    }
+}
+
+/// Which part of the schedule is running.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// The main compression.
+    Main,
+    /// Fine-tuning.
+    FineTune,
+}
+
+/// What the observer sees after each cycle.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Current phase.
+    pub phase: Phase,
+    /// Cycle number within the phase.
+    pub cycle: usize,
+    /// Cycle limit of the phase.
+    pub max_cycles: usize,
+    /// Density now.
+    pub phi: f64,
+    /// Best density so far (all phases).
+    pub best_phi: f64,
+    /// Trial particle movements so far (all phases).
+    pub trial_moves: u64,
+}
+
+/// Whether to go on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// Keep going.
+    Continue,
+    /// Stop now and return the best packing so far.
+    Stop,
+}
+
+/// Receives progress; the library itself never prints.
+pub trait Observer {
+    /// Called after every cycle.
+    fn cycle(&mut self, progress: &Progress) -> Control;
+}
+
+/// An observer that never stops the run.
+pub struct Silent;
+
+impl Observer for Silent {
+    fn cycle(&mut self, _: &Progress) -> Control {
+        Control::Continue
+    }
+}
+
+/// The result of a search.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The densest packing visited.
+    pub best: Packing,
+    /// Its density.
+    pub phi: f64,
+    /// Cycles run, all phases.
+    pub cycles: usize,
+    /// Trial particle movements, all phases.
+    pub trial_moves: u64,
+    /// Whether the observer stopped the run early.
+    pub interrupted: bool,
+}
+
+/// Runs the schedule from `start`. The result depends only on the inputs and
+/// the random stream `rng`.
+pub fn search<R: Rng>(
+    shape: &Shape,
+    start: Packing,
+    schedule: &Schedule,
+    rng: &mut R,
+    observer: &mut impl Observer,
+) -> Outcome {
+    let mut state = Search::new(shape, start);
+    let stopped = state.run_stage(&schedule.main, Phase::Main, rng, observer);
+    if let Some(ft) = schedule.fine_tune.as_ref().filter(|_| !stopped && shape.is_convex()) {
+        let mut from = state.best.clone();
+        from.lattice *= 1.0 + ft.expansion;
+        state.restart_from(from);
+        let stopped = state.run_stage(&ft.stage, Phase::FineTune, rng, observer);
+        return state.outcome(stopped);
+    }
+    state.outcome(stopped)
+}
+
+struct Search<'a> {
+    shape: &'a Shape,
+    area: f64,
+    radius: f64,
+    packing: Packing,
+    near: Neighbourhood,
+    best: Packing,
+    best_phi: f64,
+    cycles: usize,
+    trial_moves: u64,
+}
+
+impl<'a> Search<'a> {
+    fn new(shape: &'a Shape, mut start: Packing) -> Search<'a> {
+        start.wrap();
+        start.reduce();
+        let near = Neighbourhood::new(&start, shape.circumradius());
+        let phi = start.density(shape.area());
+        Search {
+            shape,
+            area: shape.area(),
+            radius: shape.circumradius(),
+            best: start.clone(),
+            best_phi: phi,
+            packing: start,
+            near,
+            cycles: 0,
+            trial_moves: 0,
+        }
+    }
+
+    fn restart_from(&mut self, mut from: Packing) {
+        from.wrap();
+        from.reduce();
+        self.near = Neighbourhood::new(&from, self.radius);
+        self.packing = from;
+    }
+
+    fn outcome(self, interrupted: bool) -> Outcome {
+        Outcome {
+            phi: self.best_phi,
+            best: self.best,
+            cycles: self.cycles,
+            trial_moves: self.trial_moves,
+            interrupted,
+        }
+    }
+
+    /// Runs one stage; returns whether the observer asked to stop.
+    fn run_stage<R: Rng>(
+        &mut self,
+        stage: &Stage,
+        phase: Phase,
+        rng: &mut R,
+        observer: &mut impl Observer,
+    ) -> bool {
+        let mut sizes = MoveSizes::new(stage.translation * self.radius, stage.rotation, self.radius);
+        let mut strain = stage.strain.clone();
+        let mut history: Vec<f64> = Vec::with_capacity(stage.max_cycles.min(1 << 16));
+        let start_best = self.best_phi;
+        for cycle in 1..=stage.max_cycles {
+            self.movements(stage, &mut sizes, rng);
+            self.strain(&mut strain, rng);
+            self.cycles += 1;
+            let phi = self.packing.density(self.area);
+            if phi > self.best_phi {
+                self.best_phi = phi;
+                self.best = self.packing.clone();
+            }
+            let progress = Progress {
+                phase,
+                cycle,
+                max_cycles: stage.max_cycles,
+                phi,
+                best_phi: self.best_phi,
+                trial_moves: self.trial_moves,
+            };
+            if observer.cycle(&progress) == Control::Stop {
+                return true;
+            }
+            history.push(self.best_phi.max(start_best));
+            let w = stage.convergence_window;
+            if w > 0 && history.len() > w {
+                let then = history[history.len() - 1 - w];
+                if self.best_phi - then <= stage.convergence_tol * self.best_phi {
+                    break;
+                }
+            }
+        }
+        false
+    }
+
+    fn movements<R: Rng>(&mut self, stage: &Stage, sizes: &mut MoveSizes, rng: &mut R) {
+        let n = self.packing.len();
+        for _ in 0..stage.moves_per_particle {
+            for i in 0..n {
+                self.trial_moves += 1;
+                let rotate = rng.random::<f64>() < stage.rotation_probability;
+                let p = self.near.position(i);
+                let (c, s) = self.near.rotation(i);
+                if rotate {
+                    let dtheta = sizes.rotation * (2.0 * rng.random::<f64>() - 1.0);
+                    let angle = self.packing.angle[i] + dtheta;
+                    let (s2, c2) = angle.sin_cos();
+                    let ok = !self.near.particle_overlaps(self.shape, i, p, c2, s2);
+                    sizes.record_rotation(ok);
+                    if ok {
+                        self.packing.angle[i] = angle.rem_euclid(std::f64::consts::TAU);
+                        self.near.set_particle(i, p, c2, s2);
+                    }
+                } else {
+                    let step = Vec2::new(2.0 * rng.random::<f64>() - 1.0, 2.0 * rng.random::<f64>() - 1.0)
+                        * sizes.translation;
+                    let q = p + step;
+                    let ok = !self.near.particle_overlaps(self.shape, i, q, c, s);
+                    sizes.record_translation(ok);
+                    if ok {
+                        let inv = self.packing.lattice.try_inverse().unwrap_or_else(Matrix2::identity);
+                        let f = crate::packing::wrap_unit(inv * q);
+                        self.packing.frac[i] = f;
+                        self.near.set_particle(i, self.packing.lattice * f, c, s);
+                    }
+                }
+            }
+        }
+        sizes.adapt(stage.target_acceptance);
+    }
+
+    fn strain<R: Rng>(&mut self, strain: &mut StrainStep, rng: &mut R) {
+        let mut max = strain.max;
+        for attempt in 0..strain.attempts {
+            let eps = strain.sample(max, rng);
+            let deformed = (Matrix2::identity() + eps) * self.packing.lattice;
+            let mut trial = Neighbourhood::clone(&self.near);
+            trial.set_lattice(deformed, self.radius);
+            let mut moved = self.packing.clone();
+            moved.lattice = deformed;
+            trial.set_positions(&moved);
+            if !trial.any_overlap(self.shape) {
+                if moved.reduce() {
+                    trial.set_lattice(moved.lattice, self.radius);
+                    trial.set_positions(&moved);
+                }
+                self.packing = moved;
+                self.near = trial;
+                strain.record_success(attempt, max);
+                return;
+            }
+            max *= strain.shrink;
+        }
+        strain.record_failure();
+    }
+}

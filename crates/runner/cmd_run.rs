@@ -1,0 +1,283 @@
+//! `densest run FILE [--basis N] [--seeds S] [--set key=value] [--out DIR] [--json]`.
+//!
+//! Seeds run in parallel (rayon), each with its own random stream derived
+//! from its number, so results do not depend on the thread count. Ctrl-C
+//! stops every seed and still writes the best packing so far, marked as
+//! interrupted.
+
+use crate::packing_file::{PackingJson, write_atomic};
+use crate::picture;
+use crate::reference;
+use crate::run_file::{RunPlan, is_shape_file, load_run, plan_for_shape};
+use crate::shape_file::parse_sets;
+use anyhow::{Result, bail};
+use clap::Args;
+use densest_asc::{Control, Neighbourhood, Observer, Outcome, Packing, Progress, random_start, search};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Set by Ctrl-C.
+pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Arguments of `densest run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Run file (`runs/*.toml`) or shape file (`shapes/*.toml`, run with defaults).
+    file: PathBuf,
+    /// Particles per cell (overrides the file).
+    #[arg(long)]
+    basis: Option<usize>,
+    /// Number of seeds; seeds 1..=S run in parallel (overrides the file).
+    #[arg(long)]
+    seeds: Option<u64>,
+    /// Override a shape parameter, e.g. `--set k=0.3`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Output directory for best.json, best.svg and best.png [default: out/<name>].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Skip the fine-tuning stage.
+    #[arg(long)]
+    no_fine_tune: bool,
+}
+
+/// One seed's result.
+pub struct SeedResult {
+    /// Seed number.
+    pub seed: u64,
+    /// The search outcome.
+    pub outcome: Outcome,
+    /// Wall time of this seed.
+    pub elapsed: Duration,
+}
+
+/// Loads the plan from a run or shape file with the command-line overrides.
+pub fn plan(
+    file: &std::path::Path,
+    sets: &[String],
+    basis: Option<usize>,
+    seeds: Option<u64>,
+) -> Result<RunPlan> {
+    let sets = parse_sets(sets)?;
+    let mut plan = if is_shape_file(file)? { plan_for_shape(file, &sets)? } else { load_run(file, &sets)? };
+    if let Some(b) = basis {
+        plan.basis = b;
+    }
+    if let Some(s) = seeds {
+        plan.seeds = s;
+    }
+    if plan.basis == 0 {
+        bail!("{}: basis must be at least 1", file.display());
+    }
+    if plan.seeds == 0 {
+        bail!("{}: seeds must be at least 1", file.display());
+    }
+    Ok(plan)
+}
+
+/// Observer that feeds the progress bar and watches for Ctrl-C.
+struct SeedObserver<'a> {
+    bar: &'a ProgressBar,
+    best: &'a Mutex<f64>,
+    started: Instant,
+    shown: &'a AtomicBool,
+}
+
+impl Observer for SeedObserver<'_> {
+    fn cycle(&mut self, p: &Progress) -> Control {
+        if INTERRUPTED.load(Ordering::Relaxed) {
+            return Control::Stop;
+        }
+        if p.cycle % 16 == 0 {
+            let mut best = self.best.lock().expect("progress lock");
+            if p.best_phi > *best {
+                *best = p.best_phi;
+                self.bar.set_message(format!("best φ {:.9}", *best));
+            }
+            if !self.shown.load(Ordering::Relaxed) && self.started.elapsed() > Duration::from_secs(1) {
+                self.shown.store(true, Ordering::Relaxed);
+                self.bar.set_draw_target(ProgressDrawTarget::stderr());
+            }
+            self.bar.tick();
+        }
+        Control::Continue
+    }
+}
+
+/// Runs every seed of the plan in parallel.
+pub fn run_seeds(plan: &RunPlan, start: Option<&Packing>, bar: &ProgressBar) -> Vec<SeedResult> {
+    let best = Mutex::new(0.0);
+    let shown = AtomicBool::new(false);
+    let started = Instant::now();
+    let shape = &plan.shape.shape;
+    let mut results: Vec<SeedResult> = (1..=plan.seeds)
+        .into_par_iter()
+        .map(|seed| {
+            let t0 = Instant::now();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let initial = match start {
+                Some(p) => p.clone(),
+                None => random_start(shape, plan.basis, plan.start_density, &mut rng),
+            };
+            let mut obs = SeedObserver { bar, best: &best, started, shown: &shown };
+            let outcome = search(shape, initial, &plan.schedule, &mut rng, &mut obs);
+            bar.inc(1);
+            SeedResult { seed, outcome, elapsed: t0.elapsed() }
+        })
+        .collect();
+    results.sort_by_key(|r| r.seed);
+    results
+}
+
+/// The best result: highest φ, lowest seed on ties.
+pub fn best_of(results: &[SeedResult]) -> &SeedResult {
+    results
+        .iter()
+        .reduce(|a, b| if b.outcome.phi > a.outcome.phi { b } else { a })
+        .expect("at least one seed")
+}
+
+/// Installs the Ctrl-C handler once.
+pub fn install_interrupt_handler() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    });
+}
+
+/// A progress bar over seeds, drawn only once the run passes a second.
+pub fn seed_bar(seeds: u64) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(seeds), ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] seeds {pos}/{len} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
+    bar
+}
+
+/// Runs `densest run`.
+pub fn run(args: RunArgs) -> Result<ExitCode> {
+    let mut plan = plan(&args.file, &args.sets, args.basis, args.seeds)?;
+    if args.no_fine_tune {
+        plan.schedule.fine_tune = None;
+    }
+    let start = match &plan.start {
+        Some(path) => {
+            let (_, p) = crate::packing_file::read(path)?.to_packing(&path.display().to_string())?;
+            if p.len() != plan.basis {
+                bail!(
+                    "{}: the start packing has {} particles but basis is {}",
+                    path.display(),
+                    p.len(),
+                    plan.basis
+                );
+            }
+            Some(p)
+        }
+        None => None,
+    };
+    let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&plan.name));
+    install_interrupt_handler();
+    let t0 = Instant::now();
+    let bar = seed_bar(plan.seeds);
+    let results = run_seeds(&plan, start.as_ref(), &bar);
+    bar.finish_and_clear();
+    let elapsed = t0.elapsed().as_secs_f64();
+    let interrupted = INTERRUPTED.load(Ordering::SeqCst);
+    let best = best_of(&results);
+    let shape = &plan.shape.shape;
+    // Every result is re-checked before it is reported.
+    let near = Neighbourhood::new(&best.outcome.best, shape.circumradius());
+    if near.any_overlap(shape) {
+        bail!("internal error: the best packing (seed {}) has an overlap; please report this", best.seed);
+    }
+    let mut json =
+        PackingJson::new(&best.outcome.best, shape, &plan.shape.family, &plan.shape.params, Some(best.seed));
+    json.interrupted = interrupted || best.outcome.interrupted;
+    let reference = match &plan.reference {
+        Some(id) => Some(reference::find(id)?),
+        None => None,
+    };
+    write_outputs(&out_dir, &json, shape, &best.outcome.best, &plan)?;
+    if args.json {
+        let runs: Vec<_> = results
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "seed": r.seed, "phi": r.outcome.phi, "elapsed_s": r.elapsed.as_secs_f64(),
+                    "trial_moves": r.outcome.trial_moves, "cycles": r.outcome.cycles,
+                })
+            })
+            .collect();
+        let reference = reference
+            .as_ref()
+            .and_then(|e| e.value().map(|v| serde_json::json!({"phi": v, "source": e.source, "id": e.id})));
+        let out = serde_json::json!({
+            "best": json, "runs": runs, "reference": reference, "elapsed_s": elapsed,
+            "interrupted": json.interrupted, "out": out_dir,
+        });
+        println!("{}", serde_json::to_string(&out)?);
+    } else {
+        println!("{}: {} with N = {}, {} seeds", plan.name, shape.label(), plan.basis, plan.seeds);
+        println!("{:>6}  {:>14}  {:>9}  {:>12}", "seed", "phi", "seconds", "trial moves");
+        for r in &results {
+            println!(
+                "{:>6}  {:>14.10}  {:>9.2}  {:>12}",
+                r.seed,
+                r.outcome.phi,
+                r.elapsed.as_secs_f64(),
+                r.outcome.trial_moves
+            );
+        }
+        print!("best: seed {} phi = {:.12}", best.seed, best.outcome.phi);
+        if let Some(e) = &reference {
+            if let Some(v) = e.value() {
+                print!(
+                    "   reference {} = {:.12} (found − reference = {:+.3e})",
+                    e.id,
+                    v,
+                    best.outcome.phi - v
+                );
+            }
+        }
+        println!();
+        if json.interrupted {
+            println!("interrupted: the packing written is the best found before the stop");
+        }
+        println!("wrote {}/best.json, best.svg, best.png ({elapsed:.1} s)", out_dir.display());
+    }
+    Ok(if json.interrupted { ExitCode::from(130) } else { ExitCode::SUCCESS })
+}
+
+/// Writes best.json, best.svg and best.png into `dir`.
+pub fn write_outputs(
+    dir: &std::path::Path,
+    json: &PackingJson,
+    shape: &densest_shapes::Shape,
+    packing: &Packing,
+    plan: &RunPlan,
+) -> Result<()> {
+    write_atomic(&dir.join("best.json"), serde_json::to_string_pretty(json)?.as_bytes())?;
+    let caption = format!(
+        "{}  N = {}  φ = {:.10}{}",
+        shape.label(),
+        packing.len(),
+        json.phi,
+        if json.interrupted { "  (interrupted)" } else { "" }
+    );
+    let _ = plan;
+    let svg = picture::svg(shape, packing, &caption);
+    write_atomic(&dir.join("best.svg"), svg.as_bytes())?;
+    write_atomic(&dir.join("best.png"), &picture::png(&svg)?)?;
+    Ok(())
+}

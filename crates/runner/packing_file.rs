@@ -1,0 +1,158 @@
+//! The packing JSON format (DESIGN §5): self-contained, so anyone can
+//! re-check a packing with nothing but the file.
+
+use crate::shape_file::{EdgeSpec, edge_from_spec, edge_to_spec};
+use anyhow::{Context, Result, anyhow, bail};
+use densest_asc::Packing;
+use densest_shapes::{Edge, Shape, Vec2};
+use nalgebra::Matrix2;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One particle: centroid and angle.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleJson {
+    /// Centroid x.
+    pub x: f64,
+    /// Centroid y.
+    pub y: f64,
+    /// Angle, radians.
+    pub theta: f64,
+}
+
+/// The shape as stored in a packing file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShapeJson {
+    /// Family name (or `custom`).
+    pub family: String,
+    /// Family parameters.
+    pub params: serde_json::Map<String, serde_json::Value>,
+    /// Exact area.
+    pub area: f64,
+    /// Boundary edges then spikes, body frame.
+    pub edges: Vec<EdgeSpec>,
+}
+
+/// A packing file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PackingJson {
+    /// Packing fraction.
+    pub phi: f64,
+    /// Seed that produced it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Particles per cell.
+    pub basis: usize,
+    /// Rows are λ1 and λ2.
+    pub lattice: [[f64; 2]; 2],
+    /// Particles.
+    pub particles: Vec<ParticleJson>,
+    /// The shape.
+    pub shape: ShapeJson,
+    /// Set when the run was stopped before it finished.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub interrupted: bool,
+}
+
+impl PackingJson {
+    /// Describes a packing of `shape`.
+    pub fn new(
+        packing: &Packing,
+        shape: &Shape,
+        family: &str,
+        params: &[(String, f64)],
+        seed: Option<u64>,
+    ) -> PackingJson {
+        let l = packing.lattice;
+        PackingJson {
+            phi: packing.density(shape.area()),
+            seed,
+            basis: packing.len(),
+            lattice: [[l[(0, 0)], l[(1, 0)]], [l[(0, 1)], l[(1, 1)]]],
+            particles: (0..packing.len())
+                .map(|i| {
+                    let p = packing.position(i);
+                    ParticleJson { x: p.x, y: p.y, theta: packing.angle[i] }
+                })
+                .collect(),
+            shape: ShapeJson {
+                family: family.to_string(),
+                params: params.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect(),
+                area: shape.area(),
+                edges: shape.edges().map(|e| edge_to_spec(&e)).collect(),
+            },
+            interrupted: false,
+        }
+    }
+
+    /// Rebuilds the shape from the stored edges (checked like any custom
+    /// shape) and the packing from the stored lattice and particles.
+    pub fn to_packing(&self, name: &str) -> Result<(Shape, Packing)> {
+        let mut boundary = Vec::new();
+        let mut spikes = Vec::new();
+        for spec in &self.shape.edges {
+            match edge_from_spec(spec) {
+                Edge::Spike(s) => spikes.push(s),
+                e => boundary.push(e),
+            }
+        }
+        let shape = Shape::new(self.shape.family.clone(), boundary, spikes)
+            .map_err(|e| anyhow!("{name}: shape.edges: {e}"))?;
+        let [a, b] = self.lattice;
+        if a.iter().chain(b.iter()).any(|x| !x.is_finite()) {
+            bail!("{name}: lattice has a number that is not finite");
+        }
+        let lattice = Matrix2::new(a[0], b[0], a[1], b[1]);
+        let inv = lattice.try_inverse().filter(|_| lattice.determinant().abs() > 0.0);
+        let Some(inv) = inv else { bail!("{name}: lattice vectors are parallel (zero cell area)") };
+        if self.particles.is_empty() {
+            bail!("{name}: particles: the cell holds no particle");
+        }
+        if self.particles.len() != self.basis {
+            bail!("{name}: basis = {} but {} particles are listed", self.basis, self.particles.len());
+        }
+        let mut frac = Vec::new();
+        let mut angle = Vec::new();
+        for (i, p) in self.particles.iter().enumerate() {
+            if !(p.x.is_finite() && p.y.is_finite() && p.theta.is_finite()) {
+                bail!("{name}: particles[{i}]: a number is not finite");
+            }
+            frac.push(densest_asc::wrap_unit(inv * Vec2::new(p.x, p.y)));
+            angle.push(p.theta);
+        }
+        // The stored centroid frame must be the shape's own: rebuilding
+        // re-centres it, so a shifted boundary would move every particle.
+        let first = self.shape.edges.first().map(|e| edge_from_spec(e).from());
+        let rebuilt = shape.boundary().first().map(|e| e.from());
+        if let (Some(p), Some(q)) = (first, rebuilt) {
+            if (p - q).norm() > 1e-9 * shape.circumradius() {
+                bail!(
+                    "{name}: shape.edges are not centred on the area centroid (off by {:.3e})",
+                    (p - q).norm()
+                );
+            }
+        }
+        Ok((shape, Packing { lattice, frac, angle }))
+    }
+}
+
+/// Reads a packing file.
+pub fn read(path: &Path) -> Result<PackingJson> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| anyhow!("{}: {e}", path.display()))
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same
+/// directory, then a rename, so a reader never sees half a file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create directory", dir.display()))?;
+    let name = path.file_name().ok_or_else(|| anyhow!("{}: not a file path", path.display()))?;
+    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
+    std::fs::write(&tmp, bytes).with_context(|| format!("{}: cannot write", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot rename into place", path.display()))?;
+    Ok(())
+}

@@ -1,0 +1,242 @@
+//! Run files (`runs/*.toml`): a shape file, a basis size, seeds and the
+//! search schedule, so that a published run can be repeated by name.
+
+use crate::shape_file::{LoadedShape, line_of, load_shape};
+use anyhow::{Result, anyhow, bail};
+use densest_asc::{FineTune, Schedule, Stage};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Overrides of one stage's parameters; absent keys keep their defaults.
+#[derive(Debug, Deserialize, Clone, Default)]
+#[serde(deny_unknown_fields)]
+pub struct StageSpec {
+    moves_per_particle: Option<usize>,
+    max_cycles: Option<usize>,
+    rotation_probability: Option<f64>,
+    target_acceptance: Option<f64>,
+    translation: Option<f64>,
+    rotation: Option<f64>,
+    strain_max: Option<f64>,
+    strain_attempts: Option<usize>,
+    strain_shrink: Option<f64>,
+    uphill: Option<f64>,
+    convergence_window: Option<usize>,
+    convergence_tol: Option<f64>,
+}
+
+/// Fine-tuning overrides.
+#[derive(Debug, Deserialize, Clone, Default)]
+#[serde(deny_unknown_fields)]
+pub struct FineTuneSpec {
+    enabled: Option<bool>,
+    expansion: Option<f64>,
+    #[serde(flatten)]
+    stage: StageSpec,
+}
+
+/// A given starting packing: a packing file, relative to the run file.
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct StartSpec {
+    /// Packing JSON whose lattice and particles start every seed.
+    pub packing: PathBuf,
+}
+
+/// The content of a run file.
+#[derive(Debug, Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+pub struct RunFile {
+    /// Shape file, relative to the run file.
+    shape: PathBuf,
+    /// Parameter overrides of the shape file.
+    #[serde(default)]
+    set: BTreeMap<String, f64>,
+    /// Particles per cell.
+    basis: Option<usize>,
+    /// Number of seeds (seeds 1..=S).
+    seeds: Option<u64>,
+    /// Reference entry id in the seed tables.
+    reference: Option<String>,
+    /// Density of the random initial packings.
+    start_density: Option<f64>,
+    /// Main-stage overrides.
+    #[serde(default)]
+    main: StageSpec,
+    /// Fine-tuning overrides.
+    #[serde(default)]
+    fine_tune: FineTuneSpec,
+    /// Given initial packing.
+    start: Option<StartSpec>,
+}
+
+/// Everything `densest run` needs, resolved.
+#[derive(Debug, Clone)]
+pub struct RunPlan {
+    /// The shape.
+    pub shape: LoadedShape,
+    /// Particles per cell.
+    pub basis: usize,
+    /// Seeds 1..=S.
+    pub seeds: u64,
+    /// Reference id.
+    pub reference: Option<String>,
+    /// Initial density of random starts.
+    pub start_density: f64,
+    /// The search schedule.
+    pub schedule: Schedule,
+    /// Given initial packing file.
+    pub start: Option<PathBuf>,
+    /// Name for outputs (the file's stem).
+    pub name: String,
+}
+
+/// Defaults for a bare shape file given to `densest run`.
+pub const DEFAULT_SEEDS: u64 = 4;
+/// Default basis size.
+pub const DEFAULT_BASIS: usize = 1;
+/// Default density of random initial packings.
+pub const DEFAULT_START_DENSITY: f64 = 0.2;
+
+fn apply_stage(stage: &mut Stage, spec: &StageSpec, file: &str, table: &str) -> Result<()> {
+    let pos = |v: f64, key: &str| -> Result<f64> {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{file}: [{table}] {key} = {v}: must be a positive number");
+        }
+        Ok(v)
+    };
+    let prob = |v: f64, key: &str| -> Result<f64> {
+        if !(0.0..=1.0).contains(&v) {
+            bail!("{file}: [{table}] {key} = {v}: must be a probability in [0, 1]");
+        }
+        Ok(v)
+    };
+    if let Some(v) = spec.moves_per_particle {
+        stage.moves_per_particle = v;
+    }
+    if let Some(v) = spec.max_cycles {
+        if v == 0 {
+            bail!("{file}: [{table}] max_cycles = 0: must be at least 1");
+        }
+        stage.max_cycles = v;
+    }
+    if let Some(v) = spec.rotation_probability {
+        stage.rotation_probability = prob(v, "rotation_probability")?;
+    }
+    if let Some(v) = spec.target_acceptance {
+        stage.target_acceptance = prob(v, "target_acceptance")?;
+    }
+    if let Some(v) = spec.translation {
+        stage.translation = pos(v, "translation")?;
+    }
+    if let Some(v) = spec.rotation {
+        stage.rotation = pos(v, "rotation")?;
+    }
+    if let Some(v) = spec.strain_max {
+        stage.strain.max = pos(v, "strain_max")?;
+        if v >= 0.5 {
+            bail!(
+                "{file}: [{table}] strain_max = {v}: must be below 0.5 (a strain that large can fold the cell)"
+            );
+        }
+        stage.strain.cap = stage.strain.cap.max(v);
+    }
+    if let Some(v) = spec.strain_attempts {
+        if v == 0 {
+            bail!("{file}: [{table}] strain_attempts = 0: must be at least 1");
+        }
+        stage.strain.attempts = v;
+    }
+    if let Some(v) = spec.strain_shrink {
+        if !(v > 0.0 && v < 1.0) {
+            bail!("{file}: [{table}] strain_shrink = {v}: must be strictly between 0 and 1");
+        }
+        stage.strain.shrink = v;
+    }
+    if let Some(v) = spec.uphill {
+        stage.strain.uphill = prob(v, "uphill")?;
+    }
+    if let Some(v) = spec.convergence_window {
+        stage.convergence_window = v;
+    }
+    if let Some(v) = spec.convergence_tol {
+        if !(v.is_finite() && v >= 0.0) {
+            bail!("{file}: [{table}] convergence_tol = {v}: must be a non-negative number");
+        }
+        stage.convergence_tol = v;
+    }
+    Ok(())
+}
+
+/// Reads a run file.
+pub fn load_run(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("{name}: cannot read the run file: {e}"))?;
+    let run: RunFile = toml::from_str(&text).map_err(|e| anyhow!("{name}: {}", e.to_string().trim_end()))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let shape_path = dir.join(&run.shape);
+    if !shape_path.exists() {
+        let line = text.find("shape").map(|o| line_of(&text, o)).unwrap_or(1);
+        bail!("{name}: line {line}: shape file {} does not exist", shape_path.display());
+    }
+    let mut all_sets: Vec<(String, f64)> = run.set.iter().map(|(k, v)| (k.clone(), *v)).collect();
+    all_sets.extend(sets.iter().cloned());
+    let shape = load_shape(&shape_path, &all_sets)?;
+    let mut schedule = Schedule::default();
+    apply_stage(&mut schedule.main, &run.main, &name, "main")?;
+    let ft = &run.fine_tune;
+    if ft.enabled == Some(false) {
+        schedule.fine_tune = None;
+    } else {
+        let mut f = FineTune::default();
+        if let Some(e) = ft.expansion {
+            if !(e.is_finite() && e >= 0.0 && e < 0.1) {
+                bail!("{name}: [fine_tune] expansion = {e}: must be in [0, 0.1)");
+            }
+            f.expansion = e;
+        }
+        apply_stage(&mut f.stage, &ft.stage, &name, "fine_tune")?;
+        schedule.fine_tune = Some(f);
+    }
+    let basis = run.basis.unwrap_or(DEFAULT_BASIS);
+    let seeds = run.seeds.unwrap_or(DEFAULT_SEEDS);
+    let start_density = run.start_density.unwrap_or(DEFAULT_START_DENSITY);
+    if !(start_density > 0.0 && start_density < 1.0) {
+        bail!("{name}: start_density = {start_density}: must be in (0, 1)");
+    }
+    Ok(RunPlan {
+        reference: run.reference.clone().or_else(|| shape.reference.clone()),
+        shape,
+        basis,
+        seeds,
+        start_density,
+        schedule,
+        start: run.start.map(|s| dir.join(s.packing)),
+        name: path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into()),
+    })
+}
+
+/// A bare shape file run with the defaults.
+pub fn plan_for_shape(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
+    let shape = load_shape(path, sets)?;
+    Ok(RunPlan {
+        reference: shape.reference.clone(),
+        shape,
+        basis: DEFAULT_BASIS,
+        seeds: DEFAULT_SEEDS,
+        start_density: DEFAULT_START_DENSITY,
+        schedule: Schedule::default(),
+        start: None,
+        name: path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into()),
+    })
+}
+
+/// Whether a TOML file is a shape file (it names a family) rather than a
+/// run file.
+pub fn is_shape_file(path: &Path) -> Result<bool> {
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("{}: cannot read: {e}", path.display()))?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| anyhow!("{}: {}", path.display(), e.to_string().trim_end()))?;
+    Ok(table.contains_key("family"))
+}
