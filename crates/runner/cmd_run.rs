@@ -12,7 +12,7 @@ use crate::run_file::{RunPlan, is_shape_file, load_run, plan_for_shape};
 use crate::shape_file::parse_sets;
 use anyhow::{Result, bail};
 use clap::Args;
-use densest_asc::{Control, Neighbourhood, Observer, Outcome, Packing, Progress, random_start, search};
+use densest_asc::{Control, Neighbourhood, Observer, Outcome, Packing, Progress, search, search_from_random};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -125,12 +125,18 @@ pub fn run_seeds(plan: &RunPlan, start: Option<&Packing>, bar: &ProgressBar) -> 
         .map(|seed| {
             let t0 = Instant::now();
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let initial = match start {
-                Some(p) => p.clone(),
-                None => random_start(shape, plan.basis, plan.start_density, &mut rng),
-            };
             let mut obs = SeedObserver { bar, best: &best, started, shown: &shown };
-            let outcome = search(shape, initial, &plan.schedule, &mut rng, &mut obs);
+            let outcome = match start {
+                Some(p) => search(shape, p.clone(), &plan.schedule, &mut rng, &mut obs),
+                None => search_from_random(
+                    shape,
+                    plan.basis,
+                    plan.start_density,
+                    &plan.schedule,
+                    &mut rng,
+                    &mut obs,
+                ),
+            };
             bar.inc(1);
             SeedResult { seed, outcome, elapsed: t0.elapsed() }
         })

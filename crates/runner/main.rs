@@ -7,6 +7,7 @@ mod billiards_cmd;
 mod cmd_overlap;
 mod cmd_run;
 mod cmd_shape;
+mod cmd_verify;
 mod lattice_cmd;
 mod packing_file;
 mod picture;
@@ -31,6 +32,8 @@ enum Command {
     Shape(cmd_shape::ShapeArgs),
     /// Densest periodic packing search (ASC) from a run or shape file.
     Run(cmd_run::RunArgs),
+    /// Re-check a packing file: overlaps, φ, smallest gap.
+    Verify(cmd_verify::VerifyArgs),
     /// Overlap test of two shapes on a file of poses.
     Overlap(cmd_overlap::OverlapArgs),
     /// Densest packing of one aligned body per site of a fixed lattice.
@@ -45,6 +48,7 @@ fn main() -> ExitCode {
         Command::Shape(args) => cmd_shape::run(args),
         Command::Overlap(args) => cmd_overlap::run(args),
         Command::Run(args) => cmd_run::run(args),
+        Command::Verify(args) => cmd_verify::run(args),
         Command::Lattice(args) => lattice_cmd::run(args),
         Command::Billiards(args) => billiards_cmd::run(args),
     };

@@ -24,6 +24,9 @@ pub struct StageSpec {
     uphill: Option<f64>,
     convergence_window: Option<usize>,
     convergence_tol: Option<f64>,
+    reexpansion: Option<f64>,
+    reexpand_ratio: Option<f64>,
+    min_reexpansion: Option<f64>,
 }
 
 /// Fine-tuning overrides.
@@ -61,6 +64,8 @@ pub struct RunFile {
     reference: Option<String>,
     /// Density of the random initial packings.
     start_density: Option<f64>,
+    /// Quick compressions from random starts per seed before the main search.
+    quenches: Option<usize>,
     /// Main-stage overrides.
     #[serde(default)]
     main: StageSpec,
@@ -166,6 +171,21 @@ fn apply_stage(stage: &mut Stage, spec: &StageSpec, file: &str, table: &str) -> 
         }
         stage.convergence_tol = v;
     }
+    if let Some(v) = spec.reexpansion {
+        if !(v.is_finite() && (0.0..0.5).contains(&v)) {
+            bail!("{file}: [{table}] reexpansion = {v}: must be in [0, 0.5)");
+        }
+        stage.reexpansion = v;
+    }
+    if let Some(v) = spec.reexpand_ratio {
+        if !(v > 0.0 && v < 1.0) {
+            bail!("{file}: [{table}] reexpand_ratio = {v}: must be strictly between 0 and 1");
+        }
+        stage.reexpand_ratio = v;
+    }
+    if let Some(v) = spec.min_reexpansion {
+        stage.min_reexpansion = pos(v, "min_reexpansion")?;
+    }
     Ok(())
 }
 
@@ -198,6 +218,12 @@ pub fn load_run(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
         }
         apply_stage(&mut f.stage, &ft.stage, &name, "fine_tune")?;
         schedule.fine_tune = Some(f);
+    }
+    if let Some(q) = run.quenches {
+        if q == 0 {
+            bail!("{name}: quenches = 0: must be at least 1");
+        }
+        schedule.quenches = q;
     }
     let basis = run.basis.unwrap_or(DEFAULT_BASIS);
     let seeds = run.seeds.unwrap_or(DEFAULT_SEEDS);

@@ -20,7 +20,7 @@
 //! let square = families::fat_cross(1.0).unwrap();
 //! let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 //! let start = random_start(&square, 1, 0.3, &mut rng);
-//! let schedule = Schedule { main: Stage { max_cycles: 300, ..Stage::default() }, fine_tune: None };
+//! let schedule = Schedule { quenches: 1, main: Stage { max_cycles: 300, ..Stage::default() }, fine_tune: None };
 //! let out = search(&square, start, &schedule, &mut rng, &mut Silent);
 //! assert!(out.phi > 0.9); // squares tile the plane
 //! ```
@@ -32,5 +32,8 @@ mod start;
 
 pub use moves::{MoveSizes, StrainStep};
 pub use packing::{Neighbourhood, Packing, lattice_images, wrap_unit};
-pub use search::{Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, Silent, Stage, search};
+pub use search::{
+    Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, Silent, Stage, search,
+    search_from_random,
+};
 pub use start::random_start;

@@ -5,6 +5,7 @@
 
 use crate::moves::{MoveSizes, StrainStep};
 use crate::packing::{Neighbourhood, Packing};
+use crate::start::random_start;
 use densest_shapes::{Shape, Vec2};
 use nalgebra::Matrix2;
 use rand::Rng;
@@ -31,6 +32,15 @@ pub struct Stage {
     pub convergence_window: usize,
     /// See `convergence_window`.
     pub convergence_tol: f64,
+    /// When the search stalls, restart from the best packing with the cell
+    /// expanded by this much (relative, per length), then by `reexpand_ratio`
+    /// times less at each further stall, until below `min_reexpansion`. Zero
+    /// disables it: the stage then ends at its first stall.
+    pub reexpansion: f64,
+    /// See `reexpansion`.
+    pub reexpand_ratio: f64,
+    /// See `reexpansion`.
+    pub min_reexpansion: f64,
 }
 
 impl Default for Stage {
@@ -43,15 +53,23 @@ impl Default for Stage {
             translation: 0.2,
             rotation: 0.3,
             strain: StrainStep::default(),
-            convergence_window: 400,
+            convergence_window: 200,
             convergence_tol: 1e-9,
+            reexpansion: 1e-2,
+            reexpand_ratio: 0.5,
+            min_reexpansion: 1e-7,
         }
     }
 }
 
-/// The whole schedule: the main search and, for convex shapes, fine-tuning.
+/// The whole schedule: quick compressions from random starts, the main
+/// search from the densest of them and, for convex shapes, fine-tuning.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Schedule {
+    /// Independent compressions from random dilute starts (each stops at
+    /// its first stall) before the main search continues from the densest;
+    /// only used by [`search_from_random`].
+    pub quenches: usize,
     /// The main compression.
     pub main: Stage,
     /// Fine-tuning from the best packing (convex shapes only; `None` skips it).
@@ -60,7 +78,7 @@ pub struct Schedule {
 
 impl Default for Schedule {
     fn default() -> Schedule {
-        Schedule { main: Stage::default(), fine_tune: Some(FineTune::default()) }
+        Schedule { quenches: 8, main: Stage::default(), fine_tune: Some(FineTune::default()) }
     }
 }
 
@@ -84,6 +102,7 @@ impl Default for FineTune {
                 strain: StrainStep { max: 1e-5, ..StrainStep::default() },
                 max_cycles: 5_000,
                 convergence_window: 300,
+                reexpansion: 0.0,
                 ..Stage::default()
             },
         }
@@ -93,6 +112,8 @@ impl Default for FineTune {
 /// Which part of the schedule is running.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
+    /// A quick compression from a random start.
+    Quench,
     /// The main compression.
     Main,
     /// Fine-tuning.
@@ -164,7 +185,61 @@ pub fn search<R: Rng>(
     rng: &mut R,
     observer: &mut impl Observer,
 ) -> Outcome {
-    let mut state = Search::new(shape, start);
+    let state = Search::new(shape, start);
+    finish(state, schedule, rng, observer)
+}
+
+/// Runs `schedule.quenches` quick compressions of `n` particles from random
+/// starts of density `start_density`, then [`search`]'s main stage and
+/// fine-tuning from the densest packing they reached.
+pub fn search_from_random<R: Rng>(
+    shape: &Shape,
+    n: usize,
+    start_density: f64,
+    schedule: &Schedule,
+    rng: &mut R,
+    observer: &mut impl Observer,
+) -> Outcome {
+    let quench = Stage { reexpansion: 0.0, ..schedule.main.clone() };
+    let (mut cycles, mut trial_moves) = (0, 0);
+    let mut best: Option<Search<'_>> = None;
+    for _ in 0..schedule.quenches.max(1) {
+        let mut state = Search::new(shape, random_start(shape, n, start_density, rng));
+        state.cycles = cycles;
+        state.trial_moves = trial_moves;
+        if let Some(b) = &best {
+            state.best_phi_all = b.best_phi_all;
+        }
+        let stopped = state.run_stage(&quench, Phase::Quench, rng, observer);
+        cycles = state.cycles;
+        trial_moves = state.trial_moves;
+        let better = best.as_ref().is_none_or(|b| state.best_phi > b.best_phi);
+        if better {
+            best = Some(state);
+        }
+        if stopped {
+            let mut b = best.expect("one quench ran");
+            b.cycles = cycles;
+            b.trial_moves = trial_moves;
+            return b.outcome(true);
+        }
+    }
+    let b = best.expect("one quench ran");
+    let mut state = Search::new(shape, b.best);
+    state.cycles = cycles;
+    state.trial_moves = trial_moves;
+    state.best_phi_all = b.best_phi_all;
+    finish(state, schedule, rng, observer)
+}
+
+/// The main stage and fine-tuning from the state's packing.
+fn finish<R: Rng>(
+    mut state: Search<'_>,
+    schedule: &Schedule,
+    rng: &mut R,
+    observer: &mut impl Observer,
+) -> Outcome {
+    let shape = state.shape;
     let stopped = state.run_stage(&schedule.main, Phase::Main, rng, observer);
     if let Some(ft) = schedule.fine_tune.as_ref().filter(|_| !stopped && shape.is_convex()) {
         let mut from = state.best.clone();
@@ -184,6 +259,8 @@ struct Search<'a> {
     near: Neighbourhood,
     best: Packing,
     best_phi: f64,
+    /// Best density over all searches of this seed (for progress reports).
+    best_phi_all: f64,
     cycles: usize,
     trial_moves: u64,
 }
@@ -200,6 +277,7 @@ impl<'a> Search<'a> {
             radius: shape.circumradius(),
             best: start.clone(),
             best_phi: phi,
+            best_phi_all: phi,
             packing: start,
             near,
             cycles: 0,
@@ -236,6 +314,7 @@ impl<'a> Search<'a> {
         let mut strain = stage.strain.clone();
         let mut history: Vec<f64> = Vec::with_capacity(stage.max_cycles.min(1 << 16));
         let start_best = self.best_phi;
+        let mut expansion = stage.reexpansion;
         for cycle in 1..=stage.max_cycles {
             self.movements(stage, &mut sizes, rng);
             self.strain(&mut strain, rng);
@@ -245,12 +324,13 @@ impl<'a> Search<'a> {
                 self.best_phi = phi;
                 self.best = self.packing.clone();
             }
+            self.best_phi_all = self.best_phi_all.max(self.best_phi);
             let progress = Progress {
                 phase,
                 cycle,
                 max_cycles: stage.max_cycles,
                 phi,
-                best_phi: self.best_phi,
+                best_phi: self.best_phi_all,
                 trial_moves: self.trial_moves,
             };
             if observer.cycle(&progress) == Control::Stop {
@@ -261,11 +341,37 @@ impl<'a> Search<'a> {
             if w > 0 && history.len() > w {
                 let then = history[history.len() - 1 - w];
                 if self.best_phi - then <= stage.convergence_tol * self.best_phi {
-                    break;
+                    if expansion < stage.min_reexpansion || expansion <= 0.0 {
+                        break;
+                    }
+                    self.reexpand(expansion);
+                    expansion *= stage.reexpand_ratio;
+                    sizes = MoveSizes::new(stage.translation * self.radius, stage.rotation, self.radius);
+                    strain = stage.strain.clone();
+                    history.clear();
                 }
             }
         }
         false
+    }
+
+    /// Restarts from the best packing with the cell expanded by `expansion`
+    /// (relative, per length). For a non-convex shape an expansion can create
+    /// overlaps; then smaller ones are tried, and none if all fail.
+    fn reexpand(&mut self, expansion: f64) {
+        let mut e = expansion;
+        for _ in 0..20 {
+            let mut from = self.best.clone();
+            from.lattice *= 1.0 + e;
+            let near = Neighbourhood::new(&from, self.radius);
+            if self.shape.is_convex() || !near.any_overlap(self.shape) {
+                self.packing = from;
+                self.near = near;
+                return;
+            }
+            e *= 0.5;
+        }
+        self.restart_from(self.best.clone());
     }
 
     fn movements<R: Rng>(&mut self, stage: &Stage, sizes: &mut MoveSizes, rng: &mut R) {

@@ -1,0 +1,88 @@
+//! `densest verify PACKING.json`: re-checks a packing file with the exact
+//! predicate, recomputes φ and measures the smallest gap.
+
+use crate::packing_file::read;
+use anyhow::Result;
+use clap::Args;
+use densest_asc::Neighbourhood;
+use densest_shapes::{gap, overlaps};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `densest verify`.
+#[derive(Args, Debug)]
+pub struct VerifyArgs {
+    /// Packing file (JSON, as written by `densest run`).
+    file: PathBuf,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+/// What a verification found.
+#[derive(Debug, Clone, Copy)]
+pub struct Verdict {
+    /// φ recomputed from the lattice and the shape's exact area.
+    pub phi: f64,
+    /// Overlapping pairs (each unordered pair of images once).
+    pub overlapping_pairs: usize,
+    /// Pairs within reach that were checked.
+    pub pairs_checked: usize,
+    /// Smallest boundary-to-boundary distance between non-overlapping pairs.
+    pub min_gap: f64,
+}
+
+/// Checks every pair of particles and images within reach.
+pub fn verify(shape: &densest_shapes::Shape, packing: &densest_asc::Packing) -> Verdict {
+    let near = Neighbourhood::new(packing, shape.circumradius());
+    let mut v = Verdict {
+        phi: packing.density(shape.area()),
+        overlapping_pairs: 0,
+        pairs_checked: 0,
+        min_gap: f64::INFINITY,
+    };
+    near.for_each_pair(|_, _, pose| {
+        v.pairs_checked += 1;
+        if overlaps(shape, shape, &pose) {
+            v.overlapping_pairs += 1;
+        } else {
+            v.min_gap = v.min_gap.min(gap(shape, shape, &pose));
+        }
+    });
+    v
+}
+
+/// Runs `densest verify`; exits 1 when the packing has an overlap or its
+/// stated φ is wrong.
+pub fn run(args: VerifyArgs) -> Result<ExitCode> {
+    let name = args.file.display().to_string();
+    let file = read(&args.file)?;
+    let (shape, packing) = file.to_packing(&name)?;
+    let v = verify(&shape, &packing);
+    let phi_ok = (v.phi - file.phi).abs() <= 1e-12 * v.phi.max(1.0);
+    let area_ok = (shape.area() - file.shape.area).abs() <= 1e-12 * shape.area();
+    let ok = v.overlapping_pairs == 0 && phi_ok && area_ok;
+    if args.json {
+        let out = serde_json::json!({
+            "ok": ok, "phi": v.phi, "phi_stated": file.phi, "overlapping_pairs": v.overlapping_pairs,
+            "pairs_checked": v.pairs_checked, "min_gap": if v.min_gap.is_finite() { Some(v.min_gap) } else { None },
+            "area": shape.area(), "area_stated": file.shape.area, "basis": packing.len(),
+        });
+        println!("{}", serde_json::to_string(&out)?);
+    } else {
+        println!("{name}");
+        println!("  particles per cell  {}", packing.len());
+        println!("  phi (recomputed)    {:.15}", v.phi);
+        println!("  phi (stated)        {:.15}{}", file.phi, if phi_ok { "" } else { "   MISMATCH" });
+        println!(
+            "  area                {:.15}{}",
+            shape.area(),
+            if area_ok { "" } else { "   MISMATCH with the stated area" }
+        );
+        println!("  pairs checked       {}", v.pairs_checked);
+        println!("  overlapping pairs   {}", v.overlapping_pairs);
+        println!("  smallest gap        {:.3e}", v.min_gap);
+        println!("  {}", if ok { "OK" } else { "FAILED" });
+    }
+    Ok(if ok { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
