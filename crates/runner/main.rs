@@ -4,6 +4,7 @@
 //! code; each subcommand lives in its own module.
 
 mod billiards_cmd;
+mod cmd_check;
 mod cmd_overlap;
 mod cmd_run;
 mod cmd_shape;
@@ -32,6 +33,8 @@ enum Command {
     Shape(cmd_shape::ShapeArgs),
     /// Densest periodic packing search (ASC) from a run or shape file.
     Run(cmd_run::RunArgs),
+    /// Run reference cases and compare with tabulated densities.
+    Check(cmd_check::CheckArgs),
     /// Re-check a packing file: overlaps, φ, smallest gap.
     Verify(cmd_verify::VerifyArgs),
     /// Overlap test of two shapes on a file of poses.
@@ -49,6 +52,7 @@ fn main() -> ExitCode {
         Command::Overlap(args) => cmd_overlap::run(args),
         Command::Run(args) => cmd_run::run(args),
         Command::Verify(args) => cmd_verify::run(args),
+        Command::Check(args) => cmd_check::run(args),
         Command::Lattice(args) => lattice_cmd::run(args),
         Command::Billiards(args) => billiards_cmd::run(args),
     };

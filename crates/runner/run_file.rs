@@ -52,7 +52,7 @@ pub struct StartSpec {
 #[serde(deny_unknown_fields)]
 pub struct RunFile {
     /// Shape file, relative to the run file.
-    shape: PathBuf,
+    shape: toml::Spanned<PathBuf>,
     /// Parameter overrides of the shape file.
     #[serde(default)]
     set: BTreeMap<String, f64>,
@@ -195,9 +195,9 @@ pub fn load_run(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
     let text = std::fs::read_to_string(path).map_err(|e| anyhow!("{name}: cannot read the run file: {e}"))?;
     let run: RunFile = toml::from_str(&text).map_err(|e| anyhow!("{name}: {}", e.to_string().trim_end()))?;
     let dir = path.parent().unwrap_or(Path::new("."));
-    let shape_path = dir.join(&run.shape);
+    let shape_path = dir.join(run.shape.get_ref());
     if !shape_path.exists() {
-        let line = text.find("shape").map(|o| line_of(&text, o)).unwrap_or(1);
+        let line = line_of(&text, run.shape.span().start);
         bail!("{name}: line {line}: shape file {} does not exist", shape_path.display());
     }
     let mut all_sets: Vec<(String, f64)> = run.set.iter().map(|(k, v)| (k.clone(), *v)).collect();

@@ -370,3 +370,79 @@ fn bulge_edge(a: Vec2, b: Vec2, bulge: f64) -> Edge {
     arc.sweep = sweep;
     Edge::Arc(arc)
 }
+
+#[cfg(test)]
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn seeds() -> Vec<String> {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shapes");
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap())
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// Tokens that tend to reach deep into the builder when spliced in.
+    const TOKENS: [&str; 14] = [
+        "0",
+        "-1",
+        "1e308",
+        "nan",
+        "inf",
+        "0.0",
+        "1e-300",
+        "\"arc\"",
+        "\"spike\"",
+        "true",
+        "[",
+        "]",
+        "{",
+        "=",
+    ];
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
+
+        /// Mutated shape files are either built or refused, never a panic.
+        #[test]
+        fn mutated_shape_files_never_panic(
+            which in 0usize..16,
+            edits in prop::collection::vec((0usize..4096, 0usize..TOKENS.len(), 0u8..3, any::<u8>()), 1..6),
+        ) {
+            let seeds = seeds();
+            let mut text = seeds[which % seeds.len()].clone().into_bytes();
+            for (pos, tok, op, byte) in edits {
+                let at = if text.is_empty() { 0 } else { pos % text.len() };
+                match op {
+                    0 => { text.splice(at..at, TOKENS[tok].bytes()); }
+                    1 => { if !text.is_empty() { text.remove(at); } }
+                    _ => { if !text.is_empty() { text[at] = byte; } }
+                }
+            }
+            let text = String::from_utf8_lossy(&text).into_owned();
+            let _ = parse_shape(&text, Path::new("fuzz.toml"), &[]);
+        }
+
+        /// Random custom boundaries (vertices with bulges, spikes) are either
+        /// built or refused with an error, never a panic.
+        #[test]
+        fn random_custom_boundaries_never_panic(
+            pts in prop::collection::vec((-3.0f64..3.0, -3.0f64..3.0, -2.0f64..2.0), 0..9),
+            spike in prop::option::of((-3.0f64..3.0, -3.0f64..3.0, -3.0f64..3.0, -3.0f64..3.0)),
+        ) {
+            let mut text = String::from("family = \"custom\"\nvertices = [\n");
+            for (x, y, b) in &pts {
+                text.push_str(&format!("  {{ at = [{x}, {y}], bulge = {b} }},\n"));
+            }
+            text.push_str("]\n");
+            if let Some((a, b, c, d)) = spike {
+                text.push_str(&format!("spikes = [ {{ from = [{a}, {b}], to = [{c}, {d}] }} ]\n"));
+            }
+            let _ = parse_shape(&text, Path::new("fuzz.toml"), &[]);
+        }
+    }
+}

@@ -1,0 +1,77 @@
+//! `densest run`, `verify` and `check` from the command line.
+
+use crate::util::{densest, root};
+use std::process::Command;
+
+fn run_in(dir: &str, threads: &str) -> Vec<u8> {
+    let out = Command::new(env!("CARGO_BIN_EXE_densest"))
+        .args(["run", "runs/octagon_N2.toml", "--seeds", "2", "--out", dir, "--json"])
+        .env("RAYON_NUM_THREADS", threads)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::read(root().join(dir).join("best.json")).unwrap()
+}
+
+#[test]
+fn same_seeds_give_identical_packings_whatever_the_thread_count() {
+    let one = run_in("target/test-out/det-1", "1");
+    let two = run_in("target/test-out/det-2", "2");
+    assert_eq!(one, two, "best.json differs between 1 and 2 threads");
+}
+
+#[test]
+fn run_writes_a_packing_that_verifies_and_a_picture() {
+    let out =
+        densest(&["run", "runs/octagon_N1.toml", "--seeds", "2", "--out", "target/test-out/oct1", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let phi = v["best"]["phi"].as_f64().unwrap();
+    // Octagon lattice optimum 4(3 − √2)/7; the paper's own run reached 0.906144.
+    let optimum = 4.0 * (3.0 - 2f64.sqrt()) / 7.0;
+    assert!(phi <= optimum + 1e-12 && phi >= 0.906144, "phi = {phi}");
+    assert_eq!(v["runs"].as_array().unwrap().len(), 2);
+    assert!(v["reference"]["phi"].as_f64().is_some());
+    for f in ["best.json", "best.svg", "best.png"] {
+        assert!(root().join("target/test-out/oct1").join(f).exists(), "{f}");
+    }
+    let out = densest(&["verify", "target/test-out/oct1/best.json", "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["ok"], true);
+    assert_eq!(v["overlapping_pairs"], 0);
+}
+
+#[test]
+fn verify_catches_an_overlapping_packing() {
+    let out =
+        densest(&["run", "runs/pentagon_N2.toml", "--seeds", "1", "--out", "target/test-out/pent", "--json"]);
+    assert!(out.status.success());
+    let path = root().join("target/test-out/pent/best.json");
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    // Shrink the cell by 1%: the jammed packing must now overlap.
+    for row in v["lattice"].as_array_mut().unwrap() {
+        for x in row.as_array_mut().unwrap() {
+            *x = serde_json::json!(x.as_f64().unwrap() * 0.99);
+        }
+    }
+    for p in v["particles"].as_array_mut().unwrap() {
+        for k in ["x", "y"] {
+            p[k] = serde_json::json!(p[k].as_f64().unwrap() * 0.99);
+        }
+    }
+    let bad = root().join("target/test-out/pent/shrunk.json");
+    std::fs::write(&bad, serde_json::to_vec(&v).unwrap()).unwrap();
+    let out = densest(&["verify", "target/test-out/pent/shrunk.json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("FAILED") && text.contains("MISMATCH"), "{text}");
+}
+
+#[test]
+fn check_rejects_unknown_case_names() {
+    let out = densest(&["check", "no-such-case"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no case named"));
+}
