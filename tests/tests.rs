@@ -1,5 +1,8 @@
 //! Integration tests of the `densest` binary: all in one test binary.
 
+mod bad_inputs;
 mod billiards;
 mod lattice;
+mod run;
+mod shapes_cli;
 mod util;
