@@ -5,7 +5,7 @@ use crate::packing_file::read;
 use anyhow::Result;
 use clap::Args;
 use densest_asc::Neighbourhood;
-use densest_shapes::{gap, overlaps};
+use densest_shapes::{CONTACT_TOLERANCE, gap, overlaps_within};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -18,6 +18,13 @@ pub struct VerifyArgs {
     #[arg(long)]
     json: bool,
 }
+
+/// Touching tolerance of the re-check, relative to the circumradius: the
+/// search keeps every contact within [`CONTACT_TOLERANCE`]; positions read
+/// back from a file differ from the search's by rounding (~1e-16), which can
+/// move a contact left exactly at that tolerance just past it, so the
+/// re-check allows twice as much.
+pub const VERIFY_TOLERANCE: f64 = 2.0 * CONTACT_TOLERANCE;
 
 /// What a verification found.
 #[derive(Debug, Clone, Copy)]
@@ -43,7 +50,7 @@ pub fn verify(shape: &densest_shapes::Shape, packing: &densest_asc::Packing) -> 
     };
     near.for_each_pair(|_, _, pose| {
         v.pairs_checked += 1;
-        if overlaps(shape, shape, &pose) {
+        if overlaps_within(shape, shape, &pose, VERIFY_TOLERANCE) {
             v.overlapping_pairs += 1;
         } else {
             v.min_gap = v.min_gap.min(gap(shape, shape, &pose));

@@ -25,5 +25,5 @@ pub use convex::ConvexPolygon;
 pub use edge::{Arc, Edge, Segment, Vec2};
 pub use error::ShapeError;
 pub use intersect::edge_distance;
-pub use overlap::{CONTACT_TOLERANCE, Pose, gap, overlaps};
+pub use overlap::{CONTACT_TOLERANCE, Pose, gap, overlaps, overlaps_within};
 pub use shape::{CLOSURE_TOLERANCE, Collider, Shape};

@@ -78,12 +78,22 @@ impl Pose {
 /// ```
 #[inline]
 pub fn overlaps(a: &Shape, b: &Shape, b_in_a: &Pose) -> bool {
+    overlaps_within(a, b, b_in_a, CONTACT_TOLERANCE)
+}
+
+/// [`overlaps`] with another touching tolerance (relative to the larger
+/// circumradius): `densest verify` re-checks packings read back from text
+/// with a little more than the search's own tolerance, since contacts the
+/// search left exactly at [`CONTACT_TOLERANCE`] move by rounding when
+/// positions are converted.
+#[inline]
+pub fn overlaps_within(a: &Shape, b: &Shape, b_in_a: &Pose, relative_tolerance: f64) -> bool {
     let d2 = b_in_a.offset.norm_squared();
     let reach = a.circumradius() + b.circumradius();
     if d2 >= reach * reach {
         return false;
     }
-    let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
+    let tol = relative_tolerance * a.circumradius().max(b.circumradius());
     let inner = a.inradius() + b.inradius() - tol;
     if inner > 0.0 && d2 < inner * inner {
         return true;
