@@ -1,1 +1,2 @@
+//! Overlap benchmark: see crates/shapes/BENCHMARKS.md.
 fn main() {}
