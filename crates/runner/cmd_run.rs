@@ -98,7 +98,7 @@ impl Observer for SeedObserver<'_> {
         if INTERRUPTED.load(Ordering::Relaxed) {
             return Control::Stop;
         }
-        if p.cycle % 16 == 0 {
+        if p.cycle.is_multiple_of(16) {
             let mut best = self.best.lock().expect("progress lock");
             if p.best_phi > *best {
                 *best = p.best_phi;
@@ -214,7 +214,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         Some(id) => Some(reference::find(id)?),
         None => None,
     };
-    write_outputs(&out_dir, &json, shape, &best.outcome.best, &plan)?;
+    write_outputs(&out_dir, &json, shape, &best.outcome.best)?;
     if args.json {
         let runs: Vec<_> = results
             .iter()
@@ -246,15 +246,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             );
         }
         print!("best: seed {} phi = {:.12}", best.seed, best.outcome.phi);
-        if let Some(e) = &reference {
-            if let Some(v) = e.value() {
-                print!(
-                    "   reference {} = {:.12} (found − reference = {:+.3e})",
-                    e.id,
-                    v,
-                    best.outcome.phi - v
-                );
-            }
+        if let Some((e, v)) = reference.as_ref().and_then(|e| e.value().map(|v| (e, v))) {
+            print!("   reference {} = {:.12} (found − reference = {:+.3e})", e.id, v, best.outcome.phi - v);
         }
         println!();
         if json.interrupted {
@@ -271,7 +264,6 @@ pub fn write_outputs(
     json: &PackingJson,
     shape: &densest_shapes::Shape,
     packing: &Packing,
-    plan: &RunPlan,
 ) -> Result<()> {
     write_atomic(&dir.join("best.json"), serde_json::to_string_pretty(json)?.as_bytes())?;
     let caption = format!(
@@ -281,7 +273,6 @@ pub fn write_outputs(
         json.phi,
         if json.interrupted { "  (interrupted)" } else { "" }
     );
-    let _ = plan;
     let svg = picture::svg(shape, packing, &caption);
     write_atomic(&dir.join("best.svg"), svg.as_bytes())?;
     write_atomic(&dir.join("best.png"), &picture::png(&svg)?)?;

@@ -45,6 +45,9 @@ pub fn run(args: ShapeArgs) -> Result<ExitCode> {
     } else {
         println!("shape                {}", s.label());
         println!("family               {}", loaded.family);
+        if let Some(src) = &loaded.source {
+            println!("source               {src}");
+        }
         for (k, v) in &loaded.params {
             println!("  {k:<18} {v}");
         }

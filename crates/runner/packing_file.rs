@@ -127,13 +127,10 @@ impl PackingJson {
         // re-centres it, so a shifted boundary would move every particle.
         let first = self.shape.edges.first().map(|e| edge_from_spec(e).from());
         let rebuilt = shape.boundary().first().map(|e| e.from());
-        if let (Some(p), Some(q)) = (first, rebuilt) {
-            if (p - q).norm() > 1e-9 * shape.circumradius() {
-                bail!(
-                    "{name}: shape.edges are not centred on the area centroid (off by {:.3e})",
-                    (p - q).norm()
-                );
-            }
+        if let (Some(p), Some(q)) = (first, rebuilt)
+            && (p - q).norm() > 1e-9 * shape.circumradius()
+        {
+            bail!("{name}: shape.edges are not centred on the area centroid (off by {:.3e})", (p - q).norm());
         }
         Ok((shape, Packing { lattice, frac, angle }))
     }

@@ -16,9 +16,6 @@ pub struct Entry {
     pub phi_exact: Option<f64>,
     /// Where it is printed.
     pub source: Option<String>,
-    /// Basis size of the packing, when stated.
-    #[serde(rename = "basis_N")]
-    pub basis: Option<u32>,
 }
 
 impl Entry {

@@ -211,7 +211,7 @@ pub fn load_run(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
     } else {
         let mut f = FineTune::default();
         if let Some(e) = ft.expansion {
-            if !(e.is_finite() && e >= 0.0 && e < 0.1) {
+            if !(e.is_finite() && (0.0..0.1).contains(&e)) {
                 bail!("{name}: [fine_tune] expansion = {e}: must be in [0, 0.1)");
             }
             f.expansion = e;

@@ -7,7 +7,7 @@
 use anyhow::{Context, Result, anyhow, bail};
 use densest_shapes::{Arc, Edge, Segment, Shape, Vec2, families};
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use toml::Spanned;
 
 /// The parsed content of a shape file.
@@ -105,8 +105,8 @@ pub struct LoadedShape {
     pub params: Vec<(String, f64)>,
     /// Reference id from the file, if any.
     pub reference: Option<String>,
-    /// The file it came from.
-    pub path: PathBuf,
+    /// Where the shape comes from (the file's `source`).
+    pub source: Option<String>,
 }
 
 /// Converts an edge as written into a shapes-crate edge.
@@ -211,7 +211,7 @@ pub fn shape_from_file(
             None => bail!("{name}: family {family:?} needs the parameter `{key}`"),
         }
     };
-    let mut forbid = |present: bool, key: &str| -> Result<()> {
+    let forbid = |present: bool, key: &str| -> Result<()> {
         if present {
             bail!("{name}: `{key}` does not apply to family {family:?}");
         }
@@ -285,7 +285,7 @@ pub fn shape_from_file(
         Some(n) => shape.with_label(n.clone()),
         None => shape,
     };
-    Ok(LoadedShape { shape, family, params, reference: file.reference.clone(), path: path.to_path_buf() })
+    Ok(LoadedShape { shape, family, params, reference: file.reference.clone(), source: file.source.clone() })
 }
 
 fn custom_shape(file: &ShapeFile, text: &str, name: &str) -> Result<Shape> {
