@@ -1,1 +1,102 @@
 //! Integration tests of `densest billiards`.
+
+use crate::util::densest;
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = densest(args);
+    assert!(out.status.success(), "densest {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+#[test]
+fn ten_disks_in_the_square_json_has_the_documented_fields() {
+    let v = json(&[
+        "billiards",
+        "--container",
+        "square",
+        "--n",
+        "10",
+        "--seeds",
+        "3",
+        "--rate",
+        "0.01",
+        "--json",
+    ]);
+    let best = &v["best"];
+    let phi = best["phi"].as_f64().unwrap();
+    assert!((phi - 0.690035785264).abs() < 1e-9, "{phi}");
+    assert_eq!(best["n"], 10);
+    assert_eq!(best["container"], "square");
+    assert_eq!(best["disks"].as_array().unwrap().len(), 10);
+    for d in best["disks"].as_array().unwrap() {
+        assert!(d["x"].is_f64() && d["y"].is_f64() && d["r"].is_f64());
+    }
+    for key in ["contacts", "rattlers", "collisions"] {
+        assert!(best[key].is_u64(), "{key}");
+    }
+    assert!(best["elapsed_s"].is_f64());
+    assert_eq!(v["runs"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn seeds_do_not_depend_on_the_thread_count() {
+    let args = |t: &'static str| {
+        [
+            "billiards",
+            "--container",
+            "torus",
+            "--n",
+            "30",
+            "--seeds",
+            "3",
+            "--rate",
+            "0.1",
+            "--json",
+            "--threads",
+            t,
+        ]
+    };
+    let a = json(&args("1"));
+    let b = json(&args("2"));
+    for k in 0..3 {
+        assert_eq!(a["runs"][k]["phi"], b["runs"][k]["phi"]);
+        assert_eq!(a["runs"][k]["collisions"], b["runs"][k]["collisions"]);
+    }
+}
+
+#[test]
+fn run_file_and_outputs_are_written() {
+    let dir = std::env::temp_dir().join(format!("densest-billiards-test-{}", std::process::id()));
+    let dir_s = dir.to_str().unwrap();
+    let out = densest(&["billiards", "runs/billiards_triangle_16.toml", "--seeds", "2", "--out", dir_s]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("reference phi 0.718174807623"), "{stdout}");
+    let best: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("best.json")).unwrap()).unwrap();
+    assert!(best["best"]["phi"].as_f64().unwrap() > 0.71);
+    let svg = std::fs::read_to_string(dir.join("best.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("<polygon") && svg.trim_end().ends_with("</svg>"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_input_is_a_clear_error() {
+    for (args, needle) in [
+        (vec!["billiards", "--container", "cube", "--n", "5"], "unknown container"),
+        (vec!["billiards", "--container", "square"], "--n"),
+        (vec!["billiards", "--container", "square", "--n", "0"], "at least one disk"),
+        (vec!["billiards", "--container", "torus", "--n", "3"], "too few"),
+        (vec!["billiards", "--container", "square", "--n", "5", "--rate", "-1"], "rate"),
+        (vec!["billiards", "--container", "circle", "--n", "5", "--aspect", "2"], "aspect"),
+        (vec!["billiards", "--container", "torus", "--n", "5", "--hex", "3x"], "--hex"),
+        (vec!["billiards", "--container", "torus", "--n", "10", "--hex", "2x2"], "does not match"),
+        (vec!["billiards", "no-such-file.toml"], "no-such-file.toml"),
+    ] {
+        let out = densest(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}

@@ -6,6 +6,7 @@
 //! `lattice.csv`, `singular.csv` and a plot `lattice.svg` (φ(X) above, the
 //! orientation below, local maxima and minima marked) into `--out DIR`.
 
+use crate::packing_file::write_atomic;
 use crate::shape_file::{load_shape, parse_sets};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, ValueEnum};
@@ -461,17 +462,6 @@ fn golden(
         }
     }
     Ok(if score(&pc) >= score(&pd) { pc } else { pd })
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same directory.
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().ok_or_else(|| anyhow!("{}: not a file path", path.display()))?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
-    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))?;
-    Ok(())
 }
 
 /// An SVG plot in the style of the paper's Figs. 2 and 4: φ(X) above, the

@@ -1,0 +1,906 @@
+//! The event-driven dynamics: bodies, cell grid, event calendar.
+//!
+//! Positions are stored lazily: each body keeps its centre at the time of
+//! its last update and moves on a straight line until its next event.
+//! The calendar is an indexed binary heap holding exactly one event per body,
+//! whose key is changed in place when the body is predicted again (so there
+//! are no stale entries to pop). A pair event records the partner's
+//! trajectory counter (`ver`, bumped whenever the partner's velocity
+//! changes); an event whose partner has changed course since it was
+//! predicted is invalid, and is re-predicted for its owner when it comes up.
+
+use std::f64::consts::PI;
+
+use rand::Rng;
+
+use crate::analysis::finish_packing;
+use crate::container::{Container, Frame, Wall};
+use crate::{BilliardsError, Observer, Packing, Params, Start, StopReason};
+
+/// One moving disk.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Body {
+    /// Centre at time `t`.
+    pub x: [f64; 2],
+    /// Velocity.
+    pub v: [f64; 2],
+    /// Time of the stored centre.
+    pub t: f64,
+    /// Size factor: radius is `s · R(t)`.
+    pub s: f64,
+    /// Index of the grid cell holding the centre.
+    cell: u32,
+    /// Position of the body in its cell's list.
+    slot: u32,
+    /// Trajectory counter.
+    ver: u32,
+}
+
+const K_PAIR: u8 = 0;
+const K_WALL: u8 = 1;
+const K_CIRCLE: u8 = 2;
+const K_CELL: u8 = 3;
+
+/// The next event of one body.
+#[derive(Clone, Copy, Debug)]
+struct Event {
+    t: f64,
+    other: u32,
+    ver: u32,
+    kind: u8,
+}
+
+const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, kind: K_PAIR };
+
+/// Indexed binary min-heap of the bodies keyed by their event time: each
+/// body is in it exactly once and its key is changed in place.
+#[derive(Clone, Debug, Default)]
+struct Calendar {
+    /// (event time, body), heap-ordered by time.
+    heap: Vec<(f64, u32)>,
+    pos: Vec<u32>,
+    ev: Vec<Event>,
+}
+
+impl Calendar {
+    fn reset(&mut self, n: usize) {
+        self.heap = (0..n as u32).map(|i| (f64::INFINITY, i)).collect();
+        self.pos = (0..n as u32).collect();
+        self.ev = vec![NO_EVENT; n];
+    }
+
+    #[inline]
+    fn key(&self, k: usize) -> f64 {
+        self.heap[k].0
+    }
+
+    #[inline]
+    fn swap(&mut self, a: usize, b: usize) {
+        self.heap.swap(a, b);
+        self.pos[self.heap[a].1 as usize] = a as u32;
+        self.pos[self.heap[b].1 as usize] = b as u32;
+    }
+
+    fn set(&mut self, i: usize, e: Event) {
+        let old = self.ev[i].t;
+        self.ev[i] = e;
+        let mut k = self.pos[i] as usize;
+        self.heap[k].0 = e.t;
+        if e.t < old {
+            while k > 0 {
+                let parent = (k - 1) / 2;
+                if self.key(parent) <= e.t {
+                    break;
+                }
+                self.swap(k, parent);
+                k = parent;
+            }
+        } else {
+            let n = self.heap.len();
+            loop {
+                let l = 2 * k + 1;
+                if l >= n {
+                    break;
+                }
+                let r = l + 1;
+                let c = if r < n && self.key(r) < self.key(l) { r } else { l };
+                if self.key(c) >= e.t {
+                    break;
+                }
+                self.swap(k, c);
+                k = c;
+            }
+        }
+    }
+
+    #[inline]
+    fn top(&self) -> usize {
+        self.heap[0].1 as usize
+    }
+}
+
+/// Progress report, once per window.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Collisions so far.
+    pub collisions: u64,
+    /// Current density.
+    pub phi: f64,
+    /// Relative growth of the radius over the last window.
+    pub rel_growth: f64,
+    /// Simulated time since the start.
+    pub time: f64,
+}
+
+/// Time `u ≥ 0` until `|d + w u| = σ0 + σ' u` for approaching bodies, given
+/// `a = |w|² − σ'²`, `b = d·w − σ0 σ'`, `c = |d|² − σ0²`.
+#[inline]
+fn pair_time(a: f64, b: f64, c: f64) -> Option<f64> {
+    if b < 0.0 {
+        if c <= 0.0 {
+            return Some(0.0);
+        }
+        let disc = b * b - a * c;
+        if disc < 0.0 {
+            return None;
+        }
+        Some(c / (disc.sqrt() - b))
+    } else if a < 0.0 {
+        let disc = (b * b - a * c).max(0.0);
+        Some((b + disc.sqrt()) / -a)
+    } else {
+        None
+    }
+}
+
+/// An event-driven simulation of growing disks.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    pub(crate) container: Container,
+    pub(crate) frame: Frame,
+    inv: [[f64; 2]; 2],
+    m: [usize; 2],
+    inv_m: [f64; 2],
+    walls: Vec<Wall>,
+    circle: Option<f64>,
+    pub(crate) bodies: Vec<Body>,
+    cells: Vec<Vec<u32>>,
+    cal: Calendar,
+    now: f64,
+    r0: f64,
+    g: f64,
+    speed: f64,
+    time_offset: f64,
+    collisions: u64,
+    next_window: u64,
+    window: u64,
+    stop_growth: f64,
+    max_collisions: u64,
+    last_r: f64,
+    last_growth: f64,
+    pub(crate) polish: bool,
+    pub(crate) phi_scale: f64,
+}
+
+fn invalid(name: &'static str, reason: impl Into<String>) -> BilliardsError {
+    BilliardsError::InvalidParameter { name, reason: reason.into() }
+}
+
+/// Largest base radius `R` at which disks of sizes `s` at `pos` fit without
+/// overlap in the container (brute force over pairs).
+pub(crate) fn max_radius(container: &Container, pos: &[[f64; 2]], s: &[f64]) -> f64 {
+    let frame = container.frame();
+    let walls = container.walls();
+    let mut r = container.inradius() / s.iter().cloned().fold(1.0, f64::max);
+    for (i, p) in pos.iter().enumerate() {
+        for w in &walls {
+            r = r.min((w.normal[0] * p[0] + w.normal[1] * p[1] - w.offset) / s[i]);
+        }
+        if let Some(rc) = container.circle_radius() {
+            r = r.min((rc - (p[0] * p[0] + p[1] * p[1]).sqrt()) / s[i]);
+        }
+        for j in 0..i {
+            let d = frame.min_image([pos[j][0] - p[0], pos[j][1] - p[1]]);
+            r = r.min((d[0] * d[0] + d[1] * d[1]).sqrt() / (s[i] + s[j]));
+        }
+    }
+    r
+}
+
+impl Simulation {
+    /// Sets up a run: starting points, sizes, velocities, cell grid, calendar.
+    pub fn new<R: Rng + ?Sized>(params: &Params, rng: &mut R) -> Result<Simulation, BilliardsError> {
+        let container = params.container;
+        let n = params.n;
+        match container {
+            Container::Torus { aspect } | Container::Strip { aspect } => {
+                if !(aspect.is_finite() && aspect > 0.0) {
+                    return Err(invalid("aspect", format!("must be a positive number, got {aspect}")));
+                }
+                if !(1e-3..=1e3).contains(&aspect) {
+                    return Err(invalid("aspect", format!("must be between 1e-3 and 1e3, got {aspect}")));
+                }
+            }
+            _ => {}
+        }
+        if n == 0 {
+            return Err(invalid("n", "need at least one disk"));
+        }
+        if n > 50_000_000 {
+            return Err(invalid("n", format!("{n} disks is more than this code supports (5e7)")));
+        }
+        if !(params.rate.is_finite() && params.rate > 0.0) {
+            return Err(invalid("rate", format!("expansion rate E must be positive, got {}", params.rate)));
+        }
+        if !(params.stop_growth.is_finite() && params.stop_growth >= 0.0) {
+            return Err(invalid(
+                "stop",
+                format!("must be a non-negative number, got {}", params.stop_growth),
+            ));
+        }
+        if !(params.enlarge.is_finite() && params.enlarge >= 0.0 && params.enlarge <= 10.0) {
+            return Err(invalid("enlarge", format!("λ must be in [0, 10], got {}", params.enlarge)));
+        }
+        let frame = container.frame();
+        let area = container.area();
+        let spacing = (area / n as f64).sqrt();
+
+        // Positions.
+        let positions: Vec<[f64; 2]> = match &params.start {
+            Start::Random => {
+                let mut v = Vec::with_capacity(n);
+                while v.len() < n {
+                    if let Some(p) = container.sample(rng.random::<f64>(), rng.random::<f64>()) {
+                        v.push(p);
+                    }
+                }
+                v
+            }
+            Start::Positions { positions, shrink } => {
+                if positions.len() != n {
+                    return Err(BilliardsError::BadStart(format!(
+                        "{} positions given for {n} disks",
+                        positions.len()
+                    )));
+                }
+                if !(shrink.is_finite() && *shrink > 0.0 && *shrink <= 1.0) {
+                    return Err(invalid("shrink", format!("must be in (0, 1], got {shrink}")));
+                }
+                if let Some(k) = positions.iter().position(|p| !(p[0].is_finite() && p[1].is_finite())) {
+                    return Err(BilliardsError::BadStart(format!("position {k} is not finite")));
+                }
+                if let Some(k) = positions.iter().position(|p| !container.contains(*p, 0.0)) {
+                    return Err(BilliardsError::BadStart(format!(
+                        "position {k} {:?} is outside the {}",
+                        positions[k],
+                        container.name()
+                    )));
+                }
+                positions.iter().map(|p| frame.wrap(*p)).collect()
+            }
+        };
+        // Sizes: the enlarged disk is disk 0 of a random start, the most
+        // central of a given one.
+        let mut sizes = vec![1.0; n];
+        if params.enlarge > 0.0 {
+            let k = match &params.start {
+                Start::Random => 0,
+                Start::Positions { .. } => {
+                    let c = centre(&container);
+                    let dist = |p: &[f64; 2]| {
+                        let d = frame.min_image([p[0] - c[0], p[1] - c[1]]);
+                        d[0] * d[0] + d[1] * d[1]
+                    };
+                    (0..n).min_by(|&a, &b| dist(&positions[a]).total_cmp(&dist(&positions[b]))).unwrap_or(0)
+                }
+            };
+            sizes[k] = 1.0 + params.enlarge;
+        }
+        let s_max = sizes.iter().cloned().fold(1.0, f64::max);
+        let sum_s2: f64 = sizes.iter().map(|s| s * s).sum();
+        // Upper bound on R: the disks' area cannot exceed the container's.
+        let r_ub = (area / (PI * sum_s2)).sqrt().min(container.inradius() / s_max);
+        let cutoff = 2.0 * s_max * r_ub * (1.0 + 1e-9);
+        // Periodic cells must be at least twice as wide as the cutoff, so that
+        // a disk never touches two images of the same disk.
+        let narrow =
+            (0..2).filter(|&k| frame.periodic[k]).map(|k| frame.width(k)).fold(f64::INFINITY, f64::min);
+        if cutoff >= 0.5 * narrow {
+            // Smallest n (equal disks) that passes: 4 sqrt(A / (π n)) < narrow / 2.
+            let min = (64.0 * area / (PI * narrow * narrow)).floor() as usize + 1;
+            return Err(BilliardsError::TooFewDisks { n, container: container.name(), min: min.max(n + 1) });
+        }
+        let r0 = match &params.start {
+            Start::Random => 0.0,
+            Start::Positions { shrink, .. } => {
+                let r = max_radius(&container, &positions, &sizes);
+                if r <= 0.0 || !r.is_finite() {
+                    return Err(BilliardsError::BadStart("two centres coincide or touch a wall".into()));
+                }
+                r * shrink
+            }
+        };
+
+        let m = [
+            ((frame.width(0) / cutoff).floor() as usize).clamp(1, 1 << 15),
+            ((frame.width(1) / cutoff).floor() as usize).clamp(1, 1 << 15),
+        ];
+        let inv = frame.inverse();
+        let mut sim = Simulation {
+            container,
+            frame,
+            inv,
+            m,
+            inv_m: [1.0 / m[0] as f64, 1.0 / m[1] as f64],
+            walls: container.walls(),
+            circle: container.circle_radius(),
+            bodies: Vec::with_capacity(n),
+            cells: vec![Vec::new(); m[0] * m[1]],
+            cal: Calendar::default(),
+            now: 0.0,
+            r0,
+            g: 0.5 * params.rate * spacing,
+            speed: spacing,
+            time_offset: 0.0,
+            collisions: 0,
+            next_window: params.effective_window(),
+            window: params.effective_window(),
+            stop_growth: params.stop_growth,
+            max_collisions: params.max_collisions,
+            last_r: r0,
+            last_growth: f64::INFINITY,
+            polish: params.polish,
+            phi_scale: PI * sum_s2 / area,
+        };
+        for (k, p) in positions.iter().enumerate() {
+            // Box–Muller normal velocity components.
+            let mut normal = || {
+                let u1: f64 = 1.0 - rng.random::<f64>();
+                let u2: f64 = rng.random::<f64>();
+                (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+            };
+            let v = [normal(), normal()];
+            let cell = sim.cell_of(*p);
+            let slot = sim.cells[cell].len() as u32;
+            sim.cells[cell].push(k as u32);
+            sim.bodies.push(Body { x: *p, v, t: 0.0, s: sizes[k], cell: cell as u32, slot, ver: 0 });
+        }
+        sim.normalise_velocities()?;
+        sim.rebuild_calendar();
+        Ok(sim)
+    }
+
+    fn cell_of(&self, p: [f64; 2]) -> usize {
+        let q = [p[0] - self.frame.origin[0], p[1] - self.frame.origin[1]];
+        let mut c = [0usize; 2];
+        for k in 0..2 {
+            let f = self.inv[k][0] * q[0] + self.inv[k][1] * q[1];
+            c[k] = ((f * self.m[k] as f64).floor().max(0.0) as usize).min(self.m[k] - 1);
+        }
+        c[1] * self.m[0] + c[0]
+    }
+
+    /// Base radius `R` now.
+    pub fn radius(&self) -> f64 {
+        self.r0 + self.g * self.now
+    }
+
+    /// Current density.
+    pub fn phi(&self) -> f64 {
+        let r = self.radius();
+        self.phi_scale * r * r
+    }
+
+    /// Pair and wall collisions processed so far.
+    pub fn collisions(&self) -> u64 {
+        self.collisions
+    }
+
+    /// Number of disks.
+    pub fn len(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Whether there are no disks (never true for a constructed simulation).
+    pub fn is_empty(&self) -> bool {
+        self.bodies.is_empty()
+    }
+
+    /// Grid dimensions (cells along each frame direction).
+    pub fn grid(&self) -> [usize; 2] {
+        self.m
+    }
+
+    fn advance_all(&mut self) {
+        let now = self.now;
+        for b in &mut self.bodies {
+            let dt = now - b.t;
+            b.x[0] += b.v[0] * dt;
+            b.x[1] += b.v[1] * dt;
+            b.t = now;
+        }
+    }
+
+    /// Removes the mean velocity (fully periodic cells) and rescales to an
+    /// r.m.s. speed of one mean spacing per unit time.
+    fn normalise_velocities(&mut self) -> Result<(), BilliardsError> {
+        let n = self.bodies.len() as f64;
+        if self.frame.periodic[0] && self.frame.periodic[1] && self.bodies.len() > 1 {
+            let mut mean = [0.0; 2];
+            for b in &self.bodies {
+                mean[0] += b.v[0] / n;
+                mean[1] += b.v[1] / n;
+            }
+            for b in &mut self.bodies {
+                b.v[0] -= mean[0];
+                b.v[1] -= mean[1];
+            }
+        }
+        let ms: f64 = self.bodies.iter().map(|b| b.v[0] * b.v[0] + b.v[1] * b.v[1]).sum::<f64>() / n;
+        if !ms.is_finite() {
+            return Err(BilliardsError::Numerical("velocities became non-finite".into()));
+        }
+        if ms == 0.0 {
+            return Ok(());
+        }
+        let f = self.speed / ms.sqrt();
+        for b in &mut self.bodies {
+            b.v[0] *= f;
+            b.v[1] *= f;
+            b.ver = b.ver.wrapping_add(1);
+        }
+        Ok(())
+    }
+
+    /// Moves the time origin to now and predicts every body afresh.
+    fn rebuild_calendar(&mut self) {
+        self.advance_all();
+        self.r0 = self.radius();
+        self.time_offset += self.now;
+        self.now = 0.0;
+        for b in &mut self.bodies {
+            b.t = 0.0;
+        }
+        self.cal.reset(self.bodies.len());
+        for i in 0..self.bodies.len() {
+            self.predict(i);
+        }
+    }
+
+    /// Predicts body `i`'s next event and puts it in the calendar.
+    fn predict(&mut self, i: usize) {
+        let now = self.now;
+        let bi = {
+            let b = &mut self.bodies[i];
+            let dt = now - b.t;
+            b.x[0] += b.v[0] * dt;
+            b.x[1] += b.v[1] * dt;
+            b.t = now;
+            *b
+        };
+        let r_now = self.r0 + self.g * now;
+        let g = self.g;
+        let mut best_t = f64::INFINITY;
+        let mut best_kind = K_PAIR;
+        let mut best_other = 0u32;
+        let mut best_ver = 0u32;
+
+        let [mx, my] = self.m;
+        let cx = bi.cell as usize % mx;
+        let cy = bi.cell as usize / mx;
+        let [p0, p1] = self.frame.periodic;
+        let [a0, a1] = self.frame.basis;
+        for oy in -1i64..=1 {
+            let mut ny = cy as i64 + oy;
+            let mut sy = 0.0;
+            if ny < 0 {
+                if !p1 {
+                    continue;
+                }
+                ny += my as i64;
+                sy = -1.0;
+            } else if ny >= my as i64 {
+                if !p1 {
+                    continue;
+                }
+                ny -= my as i64;
+                sy = 1.0;
+            }
+            for ox in -1i64..=1 {
+                let mut nx = cx as i64 + ox;
+                let mut sx = 0.0;
+                if nx < 0 {
+                    if !p0 {
+                        continue;
+                    }
+                    nx += mx as i64;
+                    sx = -1.0;
+                } else if nx >= mx as i64 {
+                    if !p0 {
+                        continue;
+                    }
+                    nx -= mx as i64;
+                    sx = 1.0;
+                }
+                let shift = [sx * a0[0] + sy * a1[0], sx * a0[1] + sy * a1[1]];
+                let ox0 = shift[0] - bi.x[0];
+                let ox1 = shift[1] - bi.x[1];
+                for &j in &self.cells[ny as usize * mx + nx as usize] {
+                    if j as usize == i {
+                        continue;
+                    }
+                    let bj = &self.bodies[j as usize];
+                    let dtj = now - bj.t;
+                    let w0 = bj.v[0] - bi.v[0];
+                    let w1 = bj.v[1] - bi.v[1];
+                    let d0 = bj.x[0] + bj.v[0] * dtj + ox0;
+                    let d1 = bj.x[1] + bj.v[1] * dtj + ox1;
+                    let ss = bi.s + bj.s;
+                    let sig = ss * r_now;
+                    let sigp = ss * g;
+                    let b = d0 * w0 + d1 * w1 - sig * sigp;
+                    let a = w0 * w0 + w1 * w1 - sigp * sigp;
+                    if b >= 0.0 && a >= 0.0 {
+                        continue;
+                    }
+                    let c = d0 * d0 + d1 * d1 - sig * sig;
+                    if let Some(u) = pair_time(a, b, c) {
+                        let t = now + u;
+                        if t < best_t {
+                            best_t = t;
+                            best_kind = K_PAIR;
+                            best_other = j;
+                            best_ver = bj.ver;
+                        }
+                    }
+                }
+            }
+        }
+
+        // Flat walls: gap h = n·x − offset − sR closes at rate g s − n·v.
+        let r_i = bi.s * r_now;
+        let g_i = bi.s * g;
+        for (k, w) in self.walls.iter().enumerate() {
+            let h = w.normal[0] * bi.x[0] + w.normal[1] * bi.x[1] - w.offset - r_i;
+            let rate = w.normal[0] * bi.v[0] + w.normal[1] * bi.v[1] - g_i;
+            if rate < 0.0 {
+                let t = now + h.max(0.0) / -rate;
+                if t < best_t {
+                    best_t = t;
+                    best_kind = K_WALL;
+                    best_other = k as u32;
+                }
+            }
+        }
+        // Circular wall: |x + v u| = (Rc − r) − g u.
+        if let Some(rc) = self.circle {
+            let rho = rc - r_i;
+            let c = bi.x[0] * bi.x[0] + bi.x[1] * bi.x[1] - rho * rho;
+            let b = bi.x[0] * bi.v[0] + bi.x[1] * bi.v[1] + rho * g_i;
+            let a = bi.v[0] * bi.v[0] + bi.v[1] * bi.v[1] - g_i * g_i;
+            let u = if b > 0.0 {
+                if c >= 0.0 {
+                    Some(0.0)
+                } else {
+                    let disc = (b * b - a * c).max(0.0);
+                    Some(-c / (b + disc.sqrt()))
+                }
+            } else if a > 0.0 {
+                let disc = (b * b - a * c).max(0.0);
+                Some(((-b + disc.sqrt()) / a).max(0.0))
+            } else {
+                None
+            };
+            if let Some(u) = u {
+                let t = now + u;
+                if t < best_t {
+                    best_t = t;
+                    best_kind = K_CIRCLE;
+                    best_other = 0;
+                }
+            }
+        }
+        // Cell crossings, in frame coordinates.
+        let q = [bi.x[0] - self.frame.origin[0], bi.x[1] - self.frame.origin[1]];
+        let cc = [cx, cy];
+        for k in 0..2 {
+            let f = self.inv[k][0] * q[0] + self.inv[k][1] * q[1];
+            let w = self.inv[k][0] * bi.v[0] + self.inv[k][1] * bi.v[1];
+            let (edge, code) = if w > 0.0 {
+                if !self.frame.periodic[k] && cc[k] + 1 == self.m[k] {
+                    continue;
+                }
+                ((cc[k] + 1) as f64 * self.inv_m[k], 2 * k as u32 + 1)
+            } else if w < 0.0 {
+                if !self.frame.periodic[k] && cc[k] == 0 {
+                    continue;
+                }
+                (cc[k] as f64 * self.inv_m[k], 2 * k as u32)
+            } else {
+                continue;
+            };
+            let t = now + ((edge - f) / w).max(0.0);
+            if t < best_t {
+                best_t = t;
+                best_kind = K_CELL;
+                best_other = code;
+            }
+        }
+
+        self.cal.set(i, Event { t: best_t, other: best_other, ver: best_ver, kind: best_kind });
+    }
+
+    fn advance(&mut self, i: usize) {
+        let b = &mut self.bodies[i];
+        let dt = self.now - b.t;
+        b.x[0] += b.v[0] * dt;
+        b.x[1] += b.v[1] * dt;
+        b.t = self.now;
+    }
+
+    fn collide_pair(&mut self, i: usize, j: usize) {
+        self.advance(i);
+        self.advance(j);
+        let (bi, bj) = (self.bodies[i], self.bodies[j]);
+        let d = self.frame.min_image([bj.x[0] - bi.x[0], bj.x[1] - bi.x[1]]);
+        let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        if len > 0.0 {
+            let nrm = [d[0] / len, d[1] / len];
+            let vn = (bj.v[0] - bi.v[0]) * nrm[0] + (bj.v[1] - bi.v[1]) * nrm[1];
+            let sigp = (bi.s + bj.s) * self.g;
+            if vn < sigp {
+                let k = vn - sigp;
+                let (vi, vj) = (&mut self.bodies[i].v, [k * nrm[0], k * nrm[1]]);
+                vi[0] += vj[0];
+                vi[1] += vj[1];
+                let v = &mut self.bodies[j].v;
+                v[0] -= vj[0];
+                v[1] -= vj[1];
+            }
+        }
+        self.bodies[i].ver = self.bodies[i].ver.wrapping_add(1);
+        self.bodies[j].ver = self.bodies[j].ver.wrapping_add(1);
+    }
+
+    fn reflect(&mut self, i: usize, nrm: [f64; 2]) {
+        // `nrm` points into the container; the normal speed becomes 2g − v_n.
+        let g = self.bodies[i].s * self.g;
+        let b = &mut self.bodies[i];
+        let vn = b.v[0] * nrm[0] + b.v[1] * nrm[1];
+        if vn < g {
+            let k = 2.0 * (g - vn);
+            b.v[0] += k * nrm[0];
+            b.v[1] += k * nrm[1];
+        }
+        b.ver = b.ver.wrapping_add(1);
+    }
+
+    fn transfer(&mut self, i: usize, code: u32) {
+        self.advance(i);
+        let k = (code / 2) as usize;
+        let up = code % 2 == 1;
+        let [mx, _] = self.m;
+        let old = self.bodies[i].cell as usize;
+        let mut c = [old % mx, old / mx];
+        if up {
+            c[k] += 1;
+            if c[k] == self.m[k] {
+                c[k] = 0;
+                let b = &mut self.bodies[i];
+                b.x[0] -= self.frame.basis[k][0];
+                b.x[1] -= self.frame.basis[k][1];
+            }
+        } else if c[k] == 0 {
+            c[k] = self.m[k] - 1;
+            let b = &mut self.bodies[i];
+            b.x[0] += self.frame.basis[k][0];
+            b.x[1] += self.frame.basis[k][1];
+        } else {
+            c[k] -= 1;
+        }
+        let new = c[1] * mx + c[0];
+        // Remove from the old cell (swap-remove, fixing the moved body's slot).
+        let slot = self.bodies[i].slot as usize;
+        let cell = &mut self.cells[old];
+        cell.swap_remove(slot);
+        if slot < cell.len() {
+            let moved = cell[slot] as usize;
+            self.bodies[moved].slot = slot as u32;
+        }
+        let b = &mut self.bodies[i];
+        b.cell = new as u32;
+        b.slot = self.cells[new].len() as u32;
+        self.cells[new].push(i as u32);
+    }
+
+    /// Processes events until `count` more collisions have happened or the
+    /// next window boundary is reached; returns the number processed.
+    fn run_until(&mut self, target: u64) -> u64 {
+        let start = self.collisions;
+        while self.collisions < target {
+            let i = self.cal.top();
+            let e = self.cal.ev[i];
+            if !e.t.is_finite() {
+                break;
+            }
+            self.now = e.t;
+            match e.kind {
+                K_PAIR => {
+                    let j = e.other as usize;
+                    if self.bodies[j].ver != e.ver {
+                        self.predict(i);
+                        continue;
+                    }
+                    self.collide_pair(i, j);
+                    self.collisions += 1;
+                    self.predict(i);
+                    self.predict(j);
+                }
+                K_WALL => {
+                    let w = self.walls[e.other as usize].normal;
+                    self.advance(i);
+                    self.reflect(i, w);
+                    self.collisions += 1;
+                    self.predict(i);
+                }
+                K_CIRCLE => {
+                    self.advance(i);
+                    let x = self.bodies[i].x;
+                    let l = (x[0] * x[0] + x[1] * x[1]).sqrt();
+                    if l > 0.0 {
+                        self.reflect(i, [-x[0] / l, -x[1] / l]);
+                    }
+                    self.collisions += 1;
+                    self.predict(i);
+                }
+                _ => {
+                    self.transfer(i, e.other);
+                    self.predict(i);
+                }
+            }
+        }
+        self.collisions - start
+    }
+
+    /// Processes `count` collisions (crossing window boundaries, with their
+    /// velocity rescaling, but ignoring the stop rule). For benchmarks.
+    pub fn step(&mut self, count: u64) -> Result<(), BilliardsError> {
+        let target = self.collisions + count;
+        while self.collisions < target {
+            let upto = target.min(self.next_window);
+            if self.run_until(upto) == 0 && self.collisions < upto {
+                break;
+            }
+            if self.collisions >= self.next_window {
+                self.end_window()?;
+            }
+        }
+        Ok(())
+    }
+
+    fn end_window(&mut self) -> Result<f64, BilliardsError> {
+        self.next_window = self.collisions + self.window;
+        self.advance_all();
+        let r = self.radius();
+        let growth = if r > 0.0 { (r - self.last_r) / r } else { f64::INFINITY };
+        self.last_r = r;
+        self.last_growth = growth;
+        self.normalise_velocities()?;
+        self.rebuild_calendar();
+        Ok(growth)
+    }
+
+    /// Runs to jamming (or the collision limit, or until the observer says stop).
+    pub fn run(&mut self, observer: &mut dyn Observer) -> Result<StopReason, BilliardsError> {
+        loop {
+            if self.collisions >= self.max_collisions {
+                return Ok(StopReason::CollisionLimit);
+            }
+            let upto = self.next_window.min(self.max_collisions);
+            let done = self.run_until(upto);
+            if done == 0 && self.collisions < upto {
+                // Empty calendar: nothing can move any more.
+                return Ok(StopReason::Jammed);
+            }
+            if self.collisions < self.next_window {
+                continue;
+            }
+            let growth = self.end_window()?;
+            let p = Progress {
+                collisions: self.collisions,
+                phi: self.phi(),
+                rel_growth: growth,
+                time: self.time_offset + self.now,
+            };
+            if !observer.progress(&p) {
+                return Ok(StopReason::Observer);
+            }
+            if growth < self.stop_growth {
+                return Ok(StopReason::Jammed);
+            }
+        }
+    }
+
+    /// Centres (wrapped into the frame), size factors and base radius now.
+    pub(crate) fn state(&mut self) -> (Vec<[f64; 2]>, Vec<f64>, f64) {
+        self.advance_all();
+        let pos = self.bodies.iter().map(|b| self.frame.wrap(b.x)).collect();
+        let s = self.bodies.iter().map(|b| b.s).collect();
+        (pos, s, self.radius())
+    }
+
+    /// Analyses (and by default polishes) the current configuration.
+    pub fn finish(&mut self, stop: StopReason) -> Packing {
+        let (pos, s, r) = self.state();
+        finish_packing(self.container, pos, s, r, self.collisions, self.polish, stop)
+    }
+}
+
+/// A point at the middle of the container.
+fn centre(c: &Container) -> [f64; 2] {
+    match *c {
+        Container::Torus { aspect } | Container::Strip { aspect } => [0.5, 0.5 * aspect],
+        Container::Hexagon | Container::Circle => [0.0, 0.0],
+        Container::Square => [0.5, 0.5],
+        Container::Triangle => [0.5, crate::container::SQRT3 / 6.0],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn pair_time_solves_the_contact_equation() {
+        // Two disks approaching head on: d = 1, closing speed 1, σ0 = 0.5, σ' = 0.1.
+        let (d, w, s0, sp) = (1.0, -1.0, 0.5, 0.1);
+        let u = pair_time(w * w - sp * sp, d * w - s0 * sp, d * d - s0 * s0).unwrap();
+        assert!((d + w * u - (s0 + sp * u)).abs() < 1e-14);
+        // Receding faster than growth: never.
+        assert!(pair_time(1.0 - 0.01, 1.0 - 0.05, 0.75).is_none());
+        // Receding slower than growth: the growth catches up.
+        let (w, sp) = (0.05, 0.1);
+        let u = pair_time(w * w - sp * sp, d * w - s0 * sp, d * d - s0 * s0).unwrap();
+        assert!((d + w * u - (s0 + sp * u)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn collisions_conserve_momentum_on_the_torus_and_never_overlap() {
+        let params = Params { rate: 1.0, ..Params::new(Container::Torus { aspect: 1.0 }, 200) };
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut sim = Simulation::new(&params, &mut rng).unwrap();
+        sim.run_until(20_000);
+        sim.advance_all();
+        let p: [f64; 2] = sim.bodies.iter().fold([0.0, 0.0], |a, b| [a[0] + b.v[0], a[1] + b.v[1]]);
+        assert!(p[0].abs() < 1e-9 && p[1].abs() < 1e-9, "{p:?}");
+        let (pos, s, r) = sim.state();
+        let rmax = max_radius(&sim.container, &pos, &s);
+        assert!(rmax >= r * (1.0 - 1e-9), "overlap: fits {rmax}, radius {r}");
+        assert!(sim.phi() > 0.3);
+    }
+
+    #[test]
+    fn disks_stay_inside_every_hard_container() {
+        for c in [Container::Square, Container::Circle, Container::Triangle, Container::Strip { aspect: 0.3 }]
+        {
+            let params = Params { rate: 0.5, ..Params::new(c, 60) };
+            let mut rng = ChaCha8Rng::seed_from_u64(11);
+            let mut sim = Simulation::new(&params, &mut rng).unwrap();
+            sim.step(30_000).unwrap();
+            let (pos, s, r) = sim.state();
+            let rmax = max_radius(&c, &pos, &s);
+            assert!(rmax >= r * (1.0 - 1e-9), "{c}: fits {rmax}, radius {r}");
+            assert!(sim.phi() > 0.4, "{c}: phi {}", sim.phi());
+        }
+    }
+
+    #[test]
+    fn too_few_disks_on_a_torus_is_an_error() {
+        let params = Params::new(Container::Torus { aspect: 1.0 }, 3);
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let e = Simulation::new(&params, &mut rng).unwrap_err();
+        assert!(matches!(e, BilliardsError::TooFewDisks { min, .. } if min > 3), "{e}");
+    }
+}
