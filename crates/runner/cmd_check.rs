@@ -88,7 +88,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         let plan = plan(&resolve(&case.run), &[], None, Some(case.seeds))?;
         let t0 = Instant::now();
         let bar = seed_bar(plan.seeds);
-        let results = run_seeds(&plan, None, &bar);
+        let results = run_seeds(&plan, None, Some(tab), &bar);
         bar.finish_and_clear();
         let found = best_of(&results).outcome.phi;
         let diff = found - tab;

@@ -59,6 +59,9 @@ pub struct SeedResult {
     pub outcome: Outcome,
     /// Wall time of this seed.
     pub elapsed: Duration,
+    /// Seconds until the best density came within each of [`TIMED_GAPS`]
+    /// of the reference (`None`: never, or no reference).
+    pub time_to_gap: [Option<f64>; 2],
 }
 
 /// Loads the plan from a run or shape file with the command-line overrides.
@@ -91,12 +94,26 @@ struct SeedObserver<'a> {
     best: &'a Mutex<f64>,
     started: Instant,
     shown: &'a AtomicBool,
+    /// Reference density and this seed's start, for the times to reach it.
+    reference: Option<f64>,
+    seed_started: Instant,
+    reached: [Option<f64>; 2],
 }
+
+/// The gaps below the reference density whose first crossing is timed.
+pub const TIMED_GAPS: [f64; 2] = [1e-4, 1e-6];
 
 impl Observer for SeedObserver<'_> {
     fn cycle(&mut self, p: &Progress) -> Control {
         if INTERRUPTED.load(Ordering::Relaxed) {
             return Control::Stop;
+        }
+        if let Some(r) = self.reference {
+            for (slot, gap) in self.reached.iter_mut().zip(TIMED_GAPS) {
+                if slot.is_none() && r - p.best_phi < gap {
+                    *slot = Some(self.seed_started.elapsed().as_secs_f64());
+                }
+            }
         }
         if p.cycle.is_multiple_of(16) {
             let mut best = self.best.lock().expect("progress lock");
@@ -115,7 +132,12 @@ impl Observer for SeedObserver<'_> {
 }
 
 /// Runs every seed of the plan in parallel.
-pub fn run_seeds(plan: &RunPlan, start: Option<&Packing>, bar: &ProgressBar) -> Vec<SeedResult> {
+pub fn run_seeds(
+    plan: &RunPlan,
+    start: Option<&Packing>,
+    reference: Option<f64>,
+    bar: &ProgressBar,
+) -> Vec<SeedResult> {
     let best = Mutex::new(0.0);
     let shown = AtomicBool::new(false);
     let started = Instant::now();
@@ -125,7 +147,15 @@ pub fn run_seeds(plan: &RunPlan, start: Option<&Packing>, bar: &ProgressBar) -> 
         .map(|seed| {
             let t0 = Instant::now();
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let mut obs = SeedObserver { bar, best: &best, started, shown: &shown };
+            let mut obs = SeedObserver {
+                bar,
+                best: &best,
+                started,
+                shown: &shown,
+                reference,
+                seed_started: t0,
+                reached: [None; 2],
+            };
             let outcome = match start {
                 Some(p) => search(shape, p.clone(), &plan.schedule, &mut rng, &mut obs),
                 None => search_from_random(
@@ -138,7 +168,7 @@ pub fn run_seeds(plan: &RunPlan, start: Option<&Packing>, bar: &ProgressBar) -> 
                 ),
             };
             bar.inc(1);
-            SeedResult { seed, outcome, elapsed: t0.elapsed() }
+            SeedResult { seed, outcome, elapsed: t0.elapsed(), time_to_gap: obs.reached }
         })
         .collect();
     results.sort_by_key(|r| r.seed);
@@ -196,7 +226,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     install_interrupt_handler();
     let t0 = Instant::now();
     let bar = seed_bar(plan.seeds);
-    let results = run_seeds(&plan, start.as_ref(), &bar);
+    let reference = match &plan.reference {
+        Some(id) => Some(reference::find(id)?),
+        None => None,
+    };
+    let results = run_seeds(&plan, start.as_ref(), reference.as_ref().and_then(|e| e.value()), &bar);
     bar.finish_and_clear();
     let elapsed = t0.elapsed().as_secs_f64();
     let interrupted = INTERRUPTED.load(Ordering::SeqCst);
@@ -210,10 +244,6 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let mut json =
         PackingJson::new(&best.outcome.best, shape, &plan.shape.family, &plan.shape.params, Some(best.seed));
     json.interrupted = interrupted || best.outcome.interrupted;
-    let reference = match &plan.reference {
-        Some(id) => Some(reference::find(id)?),
-        None => None,
-    };
     write_outputs(&out_dir, &json, shape, &best.outcome.best)?;
     if args.json {
         let runs: Vec<_> = results
@@ -222,6 +252,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                 serde_json::json!({
                     "seed": r.seed, "phi": r.outcome.phi, "elapsed_s": r.elapsed.as_secs_f64(),
                     "trial_moves": r.outcome.trial_moves, "cycles": r.outcome.cycles,
+                    "seconds_to_gap_1e-4": r.time_to_gap[0], "seconds_to_gap_1e-6": r.time_to_gap[1],
                 })
             })
             .collect();
@@ -235,14 +266,20 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         println!("{}", serde_json::to_string(&out)?);
     } else {
         println!("{}: {} with N = {}, {} seeds", plan.name, shape.label(), plan.basis, plan.seeds);
-        println!("{:>6}  {:>14}  {:>9}  {:>12}", "seed", "phi", "seconds", "trial moves");
+        println!(
+            "{:>6}  {:>14}  {:>9}  {:>12}  {:>11}  {:>11}",
+            "seed", "phi", "seconds", "trial moves", "s to δ<1e-4", "s to δ<1e-6"
+        );
+        let secs = |t: Option<f64>| t.map_or("-".to_string(), |t| format!("{t:.2}"));
         for r in &results {
             println!(
-                "{:>6}  {:>14.10}  {:>9.2}  {:>12}",
+                "{:>6}  {:>14.10}  {:>9.2}  {:>12}  {:>11}  {:>11}",
                 r.seed,
                 r.outcome.phi,
                 r.elapsed.as_secs_f64(),
-                r.outcome.trial_moves
+                r.outcome.trial_moves,
+                secs(r.time_to_gap[0]),
+                secs(r.time_to_gap[1])
             );
         }
         print!("best: seed {} phi = {:.12}", best.seed, best.outcome.phi);
