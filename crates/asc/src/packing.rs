@@ -172,56 +172,56 @@ impl Neighbourhood {
         self.lattice * f
     }
 
+    /// Calls `f(pose)` with the pose, in the frame of a body at `(p, c, s)`,
+    /// of every image of the body at `(pj, cj, sj)` within reach, until `f`
+    /// returns true (then returns true). For a body's own images (`own`) the
+    /// zero translation is skipped, and with `half` only one of each `±n`.
+    #[inline]
+    fn any_image(
+        &self,
+        (p, c, s): (Vec2, f64, f64),
+        (pj, cj, sj): (Vec2, f64, f64),
+        own: bool,
+        half: bool,
+        mut f: impl FnMut(Pose) -> bool,
+    ) -> bool {
+        let base = self.base_displacement(p, pj);
+        for (k, img) in self.images.iter().enumerate() {
+            if own && (k == 0 || (half && !first_of_pair(img))) {
+                continue;
+            }
+            let d = base + img;
+            if d.norm_squared() < self.reach2 && f(Pose::relative(Vec2::zeros(), c, s, d, cj, sj)) {
+                return true;
+            }
+        }
+        false
+    }
+
+    fn body(&self, i: usize) -> (Vec2, f64, f64) {
+        (self.positions[i], self.rotations[i].0, self.rotations[i].1)
+    }
+
     /// Whether particle `i`, placed at `(p, c, s)` instead of its cached
     /// pose, overlaps any particle or periodic image (its own included).
     #[inline]
     pub fn particle_overlaps(&self, shape: &Shape, i: usize, p: Vec2, c: f64, s: f64) -> bool {
-        for j in 0..self.positions.len() {
-            let (pj, (cj, sj)) = if j == i { (p, (c, s)) } else { (self.positions[j], self.rotations[j]) };
-            let base = self.base_displacement(p, pj);
-            for (k, img) in self.images.iter().enumerate() {
-                if j == i && k == 0 {
-                    continue;
-                }
-                let d = base + img;
-                if d.norm_squared() >= self.reach2 {
-                    continue;
-                }
-                let pose = Pose::relative(Vec2::zeros(), c, s, d, cj, sj);
-                if overlaps(shape, shape, &pose) {
-                    return true;
-                }
-            }
-        }
-        false
+        let moved = (p, c, s);
+        (0..self.positions.len()).any(|j| {
+            let other = if j == i { moved } else { self.body(j) };
+            self.any_image(moved, other, j == i, false, |pose| overlaps(shape, shape, &pose))
+        })
     }
 
     /// Whether any pair of particles (or any particle and an image of
     /// itself) overlaps.
     pub fn any_overlap(&self, shape: &Shape) -> bool {
-        (0..self.positions.len()).any(|i| self.pairs_from_overlap(shape, i))
-    }
-
-    /// Overlaps of particle `i` with particles `j ≥ i` and their images.
-    fn pairs_from_overlap(&self, shape: &Shape, i: usize) -> bool {
-        let (p, (c, s)) = (self.positions[i], self.rotations[i]);
-        for j in i..self.positions.len() {
-            let (pj, (cj, sj)) = (self.positions[j], self.rotations[j]);
-            let base = self.base_displacement(p, pj);
-            for (k, img) in self.images.iter().enumerate() {
-                if j == i && k == 0 {
-                    continue;
-                }
-                let d = base + img;
-                if d.norm_squared() >= self.reach2 {
-                    continue;
-                }
-                if overlaps(shape, shape, &Pose::relative(Vec2::zeros(), c, s, d, cj, sj)) {
-                    return true;
-                }
-            }
-        }
-        false
+        let n = self.positions.len();
+        (0..n).any(|i| {
+            (i..n).any(|j| {
+                self.any_image(self.body(i), self.body(j), i == j, false, |pose| overlaps(shape, shape, &pose))
+            })
+        })
     }
 
     /// Calls `f(i, j, pose)` for every pair within reach (each unordered pair
@@ -230,20 +230,11 @@ impl Neighbourhood {
     pub fn for_each_pair(&self, mut f: impl FnMut(usize, usize, Pose)) {
         let n = self.positions.len();
         for i in 0..n {
-            let (p, (c, s)) = (self.positions[i], self.rotations[i]);
             for j in i..n {
-                let (pj, (cj, sj)) = (self.positions[j], self.rotations[j]);
-                let base = self.base_displacement(p, pj);
-                for (k, img) in self.images.iter().enumerate() {
-                    if j == i && (k == 0 || !first_of_pair(img)) {
-                        continue;
-                    }
-                    let d = base + img;
-                    if d.norm_squared() >= self.reach2 {
-                        continue;
-                    }
-                    f(i, j, Pose::relative(Vec2::zeros(), c, s, d, cj, sj));
-                }
+                self.any_image(self.body(i), self.body(j), i == j, true, |pose| {
+                    f(i, j, pose);
+                    false
+                });
             }
         }
     }

@@ -8,10 +8,10 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
 }
 
-/// Independent area: the shoelace formula on a very fine polygon along the
-/// boundary, with the arcs' circular-segment correction left out (so it only
-/// agrees to the polygonisation error; used to catch sign mistakes).
-fn fine_polygon_area(s: &Shape) -> f64 {
+/// The boundary as a very fine polygon (20000 points per arc), an
+/// independent route to area and centroid that agrees to the polygonisation
+/// error only (it catches sign and term mistakes, not rounding).
+fn fine_polygon(s: &Shape) -> Vec<Vec2> {
     let mut pts: Vec<Vec2> = Vec::new();
     for e in s.boundary() {
         match e {
@@ -27,26 +27,11 @@ fn fine_polygon_area(s: &Shape) -> f64 {
             Edge::Spike(_) => {}
         }
     }
-    let n = pts.len();
-    0.5 * (0..n).map(|i| pts[i].x * pts[(i + 1) % n].y - pts[(i + 1) % n].x * pts[i].y).sum::<f64>()
+    pts
 }
 
-fn centroid_of_fine_polygon(s: &Shape) -> Vec2 {
-    let mut pts: Vec<Vec2> = Vec::new();
-    for e in s.boundary() {
-        match e {
-            Edge::Segment(g) => pts.push(g.from),
-            Edge::Arc(a) => {
-                let u = a.from - a.center;
-                let start = u.y.atan2(u.x);
-                for i in 0..20000 {
-                    let t = start + a.sweep * i as f64 / 20000.0;
-                    pts.push(a.center + a.radius * Vec2::new(t.cos(), t.sin()));
-                }
-            }
-            Edge::Spike(_) => {}
-        }
-    }
+/// Shoelace area and centroid of a closed polygon.
+fn area_and_centroid(pts: &[Vec2]) -> (f64, Vec2) {
     let n = pts.len();
     let (mut a, mut c) = (0.0, Vec2::zeros());
     for i in 0..n {
@@ -55,7 +40,7 @@ fn centroid_of_fine_polygon(s: &Shape) -> Vec2 {
         a += 0.5 * w;
         c += w * (p + q) / 6.0;
     }
-    c / a
+    (a, c / a)
 }
 
 #[test]
@@ -149,13 +134,9 @@ fn green_areas_agree_with_fine_polygons() {
         families::moon(-0.7).unwrap(),
     ];
     for s in &shapes {
-        assert!(rel(s.area(), fine_polygon_area(s)) < 1e-7, "{}", s.label());
-        assert!(
-            centroid_of_fine_polygon(s).norm() < 1e-7,
-            "{}: centroid {:?}",
-            s.label(),
-            centroid_of_fine_polygon(s)
-        );
+        let (area, centroid) = area_and_centroid(&fine_polygon(s));
+        assert!(rel(s.area(), area) < 1e-7, "{}", s.label());
+        assert!(centroid.norm() < 1e-7, "{}: centroid {centroid:?}", s.label());
     }
 }
 
