@@ -219,7 +219,9 @@ impl Neighbourhood {
         let n = self.positions.len();
         (0..n).any(|i| {
             (i..n).any(|j| {
-                self.any_image(self.body(i), self.body(j), i == j, false, |pose| overlaps(shape, shape, &pose))
+                self.any_image(self.body(i), self.body(j), i == j, false, |pose| {
+                    overlaps(shape, shape, &pose)
+                })
             })
         })
     }
