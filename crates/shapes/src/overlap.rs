@@ -143,9 +143,9 @@ enum Crossing {
 }
 
 fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
-    // b's edges and their bounding circles in a's frame.
-    let placed: SmallVec<[(Edge, Vec2, f64); 24]> =
-        b.all_edges.iter().map(|(e, c, r)| (e.transformed(m.c, m.s, m.t), m.apply(*c), *r)).collect();
+    // Centres of b's edge bounding circles in a's frame; an edge itself is
+    // only moved into a's frame when its circle meets one of a's.
+    let centres: SmallVec<[Vec2; 24]> = b.all_edges.iter().map(|(_, c, _)| m.apply(*c)).collect();
     let mut near_end = false;
     // Cheap reject of a's edges against b's bounding circle.
     let rb = b.circumradius() + tol;
@@ -154,19 +154,19 @@ fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
         if (ca - m.t).norm_squared() >= reach * reach {
             continue;
         }
-        for (eb, cb, rb_e) in &placed {
+        for ((eb, _, rb_e), cb) in b.all_edges.iter().zip(&centres) {
             let r = ra + rb_e + tol;
             if (ca - cb).norm_squared() >= r * r {
                 continue;
             }
-            match crossing(ea, eb, tol) {
+            match crossing(ea, &eb.transformed(m.c, m.s, m.t), tol) {
                 Crossing::Proper => return true,
                 Crossing::NearEnd => near_end = true,
                 Crossing::None => {}
             }
         }
     }
-    if near_end && vertex_contact_overlaps(a, b, &placed, m, tol) {
+    if near_end && vertex_contact_overlaps(a, b, m, tol) {
         return true;
     }
     containment(a, b, m)
@@ -174,7 +174,7 @@ fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
 
 /// After a near-end crossing: overlap if any vertex of either shape (spike
 /// tips included) lies deeper than `tol` inside the other.
-fn vertex_contact_overlaps(a: &Shape, b: &Shape, placed: &[(Edge, Vec2, f64)], m: &Motion, tol: f64) -> bool {
+fn vertex_contact_overlaps(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
     let inv = m.inverse();
     let a_in_b = a.all_edges.iter().map(|(e, _, _)| e).flat_map(|e| [e.from(), e.to()]);
     for v in a_in_b {
@@ -182,7 +182,7 @@ fn vertex_contact_overlaps(a: &Shape, b: &Shape, placed: &[(Edge, Vec2, f64)], m
             return true;
         }
     }
-    let b_in_a = placed.iter().map(|(e, _, _)| e).flat_map(|e| [e.from(), e.to()]);
+    let b_in_a = b.all_edges.iter().map(|(e, _, _)| e).flat_map(|e| [m.apply(e.from()), m.apply(e.to())]);
     for v in b_in_a {
         if a.contains_with_clearance(v, tol) {
             return true;
