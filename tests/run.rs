@@ -75,3 +75,26 @@ fn check_rejects_unknown_case_names() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no case named"));
 }
+
+#[test]
+fn ctrl_c_stops_and_still_writes_the_best_packing() {
+    let dir = root().join("target/test-out/interrupt");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_densest"))
+        .args(["run", "runs/crescent_k-0.5_N2.toml", "--out", "target/test-out/interrupt"])
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "an interrupted run exits with 130");
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("best.json")).unwrap()).unwrap();
+    assert_eq!(v["interrupted"], true);
+    let out = densest(&["verify", "target/test-out/interrupt/best.json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
+}
