@@ -491,41 +491,13 @@ impl Simulation {
         let [p0, p1] = self.frame.periodic;
         let [a0, a1] = self.frame.basis;
         for oy in -1i64..=1 {
-            let mut ny = cy as i64 + oy;
-            let mut sy = 0.0;
-            if ny < 0 {
-                if !p1 {
-                    continue;
-                }
-                ny += my as i64;
-                sy = -1.0;
-            } else if ny >= my as i64 {
-                if !p1 {
-                    continue;
-                }
-                ny -= my as i64;
-                sy = 1.0;
-            }
+            let Some((ny, sy)) = neighbour_cell(cy as i64 + oy, my, p1) else { continue };
             for ox in -1i64..=1 {
-                let mut nx = cx as i64 + ox;
-                let mut sx = 0.0;
-                if nx < 0 {
-                    if !p0 {
-                        continue;
-                    }
-                    nx += mx as i64;
-                    sx = -1.0;
-                } else if nx >= mx as i64 {
-                    if !p0 {
-                        continue;
-                    }
-                    nx -= mx as i64;
-                    sx = 1.0;
-                }
+                let Some((nx, sx)) = neighbour_cell(cx as i64 + ox, mx, p0) else { continue };
                 let shift = [sx * a0[0] + sy * a1[0], sx * a0[1] + sy * a1[1]];
                 let ox0 = shift[0] - bi.x[0];
                 let ox1 = shift[1] - bi.x[1];
-                for &j in &self.cells[ny as usize * mx + nx as usize] {
+                for &j in &self.cells[ny * mx + nx] {
                     if j as usize == i {
                         continue;
                     }
@@ -843,6 +815,23 @@ fn centre(c: &Container) -> [f64; 2] {
         Container::Hexagon | Container::Circle => [0.0, 0.0],
         Container::Square => [0.5, 0.5],
         Container::Triangle => [0.5, crate::container::SQRT3 / 6.0],
+    }
+}
+
+/// Cell index `n` along an axis of `count` cells, wrapped when the axis is
+/// periodic, with the image shift (−1, 0 or +1 periods) the wrap implies;
+/// `None` past a hard wall.
+#[inline(always)]
+fn neighbour_cell(n: i64, count: usize, periodic: bool) -> Option<(usize, f64)> {
+    let count = count as i64;
+    if (0..count).contains(&n) {
+        Some((n as usize, 0.0))
+    } else if !periodic {
+        None
+    } else if n < 0 {
+        Some(((n + count) as usize, -1.0))
+    } else {
+        Some(((n - count) as usize, 1.0))
     }
 }
 

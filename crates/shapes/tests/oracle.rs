@@ -604,6 +604,11 @@ impl Oracle {
     }
 }
 
+/// The vertices of an outer polygon and the end points of its spikes.
+fn outer_points(p: &Polygon<f64>, spikes: &[Line<f64>]) -> Vec<Coord<f64>> {
+    p.exterior().0.iter().copied().chain(spikes.iter().flat_map(|l| [l.start, l.end])).collect()
+}
+
 /// Whether a line perpendicular to the centre-to-centre direction `d`, or to
 /// a direction up to 40° from it, has every vertex of `a`'s outer polygon
 /// and spikes strictly on one side and every vertex of `b`'s on the other.
@@ -621,10 +626,7 @@ fn separated(
     if len == 0.0 {
         return false;
     }
-    let pts = |p: &Polygon<f64>, s: &[Line<f64>]| -> Vec<Coord<f64>> {
-        p.exterior().0.iter().copied().chain(s.iter().flat_map(|l| [l.start, l.end])).collect()
-    };
-    let (pa, pb) = (pts(a, a_sp), pts(b, b_sp));
+    let (pa, pb) = (outer_points(a, a_sp), outer_points(b, b_sp));
     let base = d.y.atan2(d.x);
     [0.0f64, 0.35, -0.35, 0.7, -0.7].iter().any(|&turn| {
         let u = unit(base + turn);
@@ -645,10 +647,7 @@ fn separated_by_edge_normal(
     scale: f64,
 ) -> bool {
     let (Some(ra), Some(rb)) = (a.bounding_rect(), b.bounding_rect()) else { return false };
-    let pts = |p: &Polygon<f64>, s: &[Line<f64>]| -> Vec<Coord<f64>> {
-        p.exterior().0.iter().copied().chain(s.iter().flat_map(|l| [l.start, l.end])).collect()
-    };
-    let (pa, pb) = (pts(a, a_sp), pts(b, b_sp));
+    let (pa, pb) = (outer_points(a, a_sp), outer_points(b, b_sp));
     let in_rect = |c: Coord<f64>, r: &geo::Rect<f64>| {
         c.x >= r.min().x && c.x <= r.max().x && c.y >= r.min().y && c.y <= r.max().y
     };
