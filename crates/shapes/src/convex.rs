@@ -1,12 +1,27 @@
 //! Convex polygons and their separating-axis overlap test.
 //!
-//! For each axis (an edge normal of either polygon) the test needs the other
-//! polygon's smallest projection. Edge normals of a convex polygon are sorted
-//! by angle, so as the axis turns, the vertex attaining that minimum only
-//! moves forward: one full scan finds the first, and a forward walk finds the
-//! rest, for `O(n + m)` dot products per test instead of `O(n·m)`.
+//! Two convex polygons are apart exactly when an edge normal `n` of one
+//! separates them: `n·t ≥ h_a(n) + h_b(−n)` with `t` the offset of `b` and
+//! `h` the support functions. Every support function is at least the
+//! polygon's inradius about its own origin (the shape's centroid), so an
+//! axis can only separate when `n·t − h_a(n)` reaches the other polygon's
+//! inradius. For the near-contact poses that get past the circle tests
+//! (`|t|` between the sums of inradii and circumradii) that leaves one or two
+//! axes per polygon near the direction of `t`, and only those need the other
+//! polygon's support; the rest cost one dot product each. Rectangles (the
+//! pieces of the fat cross) also have closed-form supports, used by
+//! [`rect_rect_overlap`].
 
 use crate::edge::Vec2;
+
+/// A rectangle: centre, unit axis `u` (the other axis is `u` turned by a
+/// right angle) and half extents along `u` and along the other axis.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Rect {
+    pub center: Vec2,
+    pub u: Vec2,
+    pub half: Vec2,
+}
 
 /// A convex polygon with counter-clockwise vertices, unit outward edge
 /// normals and support offsets (`normal[i] · vertex[i]`).
@@ -15,6 +30,18 @@ pub struct ConvexPolygon {
     vertices: Vec<Vec2>,
     normals: Vec<Vec2>,
     offsets: Vec<f64>,
+    /// A lower bound of the support function over all directions (the
+    /// inradius about the origin, less rounding), or −∞ when the origin is
+    /// not inside.
+    support_floor: f64,
+    /// Smallest support offset.
+    lowest_offset: f64,
+    /// For each of `fan.len()` equal steps of the pseudo-angle of a
+    /// direction, the normal closest to the middle of the step: where the
+    /// search for the normal closest to a direction starts.
+    fan: Vec<u32>,
+    /// The same polygon as a rectangle, when it is one.
+    pub(crate) rect: Option<Rect>,
     /// Centre of a circle containing the polygon.
     pub(crate) center: Vec2,
     /// Radius of that circle.
@@ -31,16 +58,169 @@ impl ConvexPolygon {
                 Vec2::new(d.y, -d.x).normalize()
             })
             .collect();
-        let offsets = (0..n).map(|i| normals[i].dot(&vertices[i])).collect();
+        let offsets: Vec<f64> = (0..n).map(|i| normals[i].dot(&vertices[i])).collect();
         let center = vertices.iter().sum::<Vec2>() / n as f64;
         let radius = vertices.iter().map(|v| (v - center).norm()).fold(0.0, f64::max);
-        ConvexPolygon { vertices, normals, offsets, center, radius }
+        let size = vertices.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let lowest = offsets.iter().copied().fold(f64::INFINITY, f64::min);
+        // Rounding of the supports computed per call is a few ulps of the
+        // size; the floor stays well below that.
+        let support_floor = if lowest > 0.0 { lowest - 1e-12 * size } else { f64::NEG_INFINITY };
+        let rect = as_rect(&vertices);
+        let steps = (8 * n).next_power_of_two();
+        let fan = (0..steps)
+            .map(|k| {
+                let d = pseudo_angle_direction(4.0 * (k as f64 + 0.5) / steps as f64);
+                (0..n).max_by(|&i, &j| normals[i].dot(&d).total_cmp(&normals[j].dot(&d))).unwrap_or(0) as u32
+            })
+            .collect();
+        ConvexPolygon {
+            vertices,
+            normals,
+            offsets,
+            support_floor,
+            lowest_offset: lowest,
+            fan,
+            rect,
+            center,
+            radius,
+        }
     }
 
     /// Vertices, counter-clockwise.
     pub fn vertices(&self) -> &[Vec2] {
         &self.vertices
     }
+
+    /// Index of a normal with the largest dot product with `d`: from the
+    /// fan's guess, uphill (`n_i·d` is unimodal around a convex polygon).
+    #[inline(always)]
+    fn closest_normal(&self, d: Vec2) -> (usize, f64) {
+        let n = self.normals.len();
+        let steps = self.fan.len();
+        let k = ((pseudo_angle(d) * (steps as f64 * 0.25)) as usize).min(steps - 1);
+        let mut i = self.fan[k] as usize;
+        let dot = |i: usize| self.normals[i].dot(&d);
+        let mut best = dot(i);
+        for _ in 0..n {
+            let j = if i + 1 == n { 0 } else { i + 1 };
+            let h = if i == 0 { n - 1 } else { i - 1 };
+            let (dj, dh) = (dot(j), dot(h));
+            if dj > best {
+                (i, best) = (j, dj);
+            } else if dh > best {
+                (i, best) = (h, dh);
+            } else {
+                break;
+            }
+        }
+        (i, best)
+    }
+}
+
+/// A monotone stand-in for the polar angle of `d`, in `[0, 4)`: quarter
+/// turns counted by the integer part, `y/(|x| + |y|)` within them.
+#[inline(always)]
+fn pseudo_angle(d: Vec2) -> f64 {
+    let r = d.y / (d.x.abs() + d.y.abs());
+    if d.x < 0.0 {
+        2.0 - r
+    } else if d.y < 0.0 {
+        4.0 + r
+    } else {
+        r
+    }
+}
+
+/// A direction with the given pseudo-angle (the inverse of [`pseudo_angle`]).
+fn pseudo_angle_direction(p: f64) -> Vec2 {
+    match p {
+        p if p < 1.0 => Vec2::new(1.0 - p, p),
+        p if p < 2.0 => Vec2::new(1.0 - p, 2.0 - p),
+        p if p < 3.0 => Vec2::new(p - 3.0, 2.0 - p),
+        p => Vec2::new(p - 3.0, p - 4.0),
+    }
+}
+
+/// The rectangle with these counter-clockwise vertices, if they form one
+/// (to rounding of unit-size coordinates).
+fn as_rect(v: &[Vec2]) -> Option<Rect> {
+    if v.len() != 4 {
+        return None;
+    }
+    let e0 = v[1] - v[0];
+    let e1 = v[2] - v[1];
+    let scale = e0.norm_squared() + e1.norm_squared();
+    let opposite = (v[2] - v[3] - e0).norm_squared() + (v[3] - v[0] - e1).norm_squared();
+    if e0.dot(&e1).abs() > 1e-14 * scale || opposite > 1e-28 * scale {
+        return None;
+    }
+    let center = 0.25 * (v[0] + v[1] + v[2] + v[3]);
+    Some(Rect { center, u: e0.normalize(), half: Vec2::new(0.5 * e0.norm(), 0.5 * e1.norm()) })
+}
+
+/// Two rectangles sharing one centre and one pair of axes (the fat cross's
+/// arms): each piece pair is four closed-form axis tests on projections that
+/// all pairs share.
+#[derive(Clone, Debug)]
+pub(crate) struct RectStar {
+    center: Vec2,
+    u: Vec2,
+    /// Half extents of each rectangle along `u` and along `u` turned left.
+    halves: [Vec2; 2],
+}
+
+impl RectStar {
+    /// The star of these pieces, if they are two rectangles about the same
+    /// centre with axes along the first one's (to rounding).
+    pub(crate) fn new(pieces: &[ConvexPolygon]) -> Option<RectStar> {
+        if pieces.len() != 2 {
+            return None;
+        }
+        let first = pieces[0].rect?;
+        let size = pieces.iter().map(|p| p.radius + p.center.norm()).fold(0.0, f64::max);
+        let v0 = Vec2::new(-first.u.y, first.u.x);
+        let mut halves = Vec::new();
+        for p in pieces {
+            let r = p.rect?;
+            if (r.center - first.center).norm() > 1e-14 * size {
+                return None;
+            }
+            let (along, across) = (r.u.dot(&first.u).abs(), r.u.dot(&v0).abs());
+            if (along - 1.0).abs() <= 1e-14 && across <= 1e-14 {
+                halves.push(r.half);
+            } else if (across - 1.0).abs() <= 1e-14 && along <= 1e-14 {
+                halves.push(Vec2::new(r.half.y, r.half.x));
+            } else {
+                return None;
+            }
+        }
+        Some(RectStar { center: first.center, u: first.u, halves: [halves[0], halves[1]] })
+    }
+}
+
+/// Whether some rectangle of `a` overlaps some rectangle of `b` (placed by
+/// `m`) by more than `tol`: [`rect_rect_overlap`] with the projections of the
+/// centre offset and the axis angles computed once.
+#[inline]
+pub(crate) fn rect_star_overlap(a: &RectStar, b: &RectStar, m: &Motion, tol: f64) -> bool {
+    let d = m.apply(b.center) - a.center;
+    let (ua, va) = (a.u, Vec2::new(-a.u.y, a.u.x));
+    let ub = Vec2::new(m.c * b.u.x - m.s * b.u.y, m.s * b.u.x + m.c * b.u.y);
+    let vb = Vec2::new(-ub.y, ub.x);
+    let ac = ua.dot(&ub).abs();
+    let as_ = va.dot(&ub).abs();
+    let (dx, dy) = (d.dot(&ua).abs() + tol, d.dot(&va).abs() + tol);
+    let (ex, ey) = (d.dot(&ub).abs() + tol, d.dot(&vb).abs() + tol);
+    let pair = |p: Vec2, q: Vec2| {
+        (dx < p.x + q.x * ac + q.y * as_)
+            & (dy < p.y + q.x * as_ + q.y * ac)
+            & (ex < q.x + p.x * ac + p.y * as_)
+            & (ey < q.y + p.x * as_ + p.y * ac)
+    };
+    let [p0, p1] = a.halves;
+    let [q0, q1] = b.halves;
+    pair(p0, q0) | pair(p0, q1) | pair(p1, q0) | pair(p1, q1)
 }
 
 /// Rotation `[c −s; s c]` and translation `t`: the pose of one body in the
@@ -75,53 +255,94 @@ impl Motion {
 /// `m` places `b` in `a`'s frame.
 #[inline]
 pub(crate) fn sat_overlap(a: &ConvexPolygon, b: &ConvexPolygon, m: &Motion, tol: f64) -> bool {
-    // Axes of a: b's vertices, rotated into a's frame, offset by m.t.
+    // Axes of a: b rotated by (c, s), offset by m.t.
     if separated_on_own_axes(a, b, m.c, m.s, m.t, tol) {
         return false;
     }
-    // Axes of b: a's vertices in b's frame.
+    // Axes of b: a in b's frame.
     let inv = m.inverse();
     !separated_on_own_axes(b, a, inv.c, inv.s, inv.t, tol)
 }
 
-/// Whether some edge normal of `p` separates `q` placed by `(c, s, t)`.
+/// Whether some edge normal `n` of `p` separates `q` placed by `(c, s, t)`:
+/// `n·t + min_j n·(R q_j) ≥ offset − tol`. The minimum is at most `−floor`
+/// of `q`, so an axis can only separate when `n·t − offset ≥ floor − tol`,
+/// hence only when `n·t ≥ lowest offset + floor − tol`: those axes form one
+/// run of consecutive normals around the one closest to `t`, and only they
+/// are looked at.
 #[inline(always)]
 fn separated_on_own_axes(p: &ConvexPolygon, q: &ConvexPolygon, c: f64, s: f64, t: Vec2, tol: f64) -> bool {
-    let qv = &q.vertices;
-    let m = qv.len();
-    let place = |v: Vec2| Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y);
-    // First axis: full scan for q's vertex with the smallest projection.
-    let n0 = p.normals[0];
-    let mut j = 0;
-    let mut best = n0.dot(&place(qv[0]));
-    for (k, v) in qv.iter().enumerate().skip(1) {
-        let d = n0.dot(&place(*v));
-        if d < best {
-            best = d;
-            j = k;
+    let cut = q.support_floor - tol;
+    let reach = p.lowest_offset + cut;
+    let n = p.normals.len();
+    let separates = |i: usize, nt: f64| {
+        let g = nt - p.offsets[i];
+        if g < cut {
+            return false;
         }
+        // n·(R v) = (Rᵀ n)·v
+        let nv = p.normals[i];
+        let w = Vec2::new(c * nv.x + s * nv.y, c * nv.y - s * nv.x);
+        let mut lowest = f64::INFINITY;
+        for v in &q.vertices {
+            let d = w.x * v.x + w.y * v.y;
+            lowest = if d < lowest { d } else { lowest };
+        }
+        lowest + g >= -tol
+    };
+    let (top, nt) = p.closest_normal(t);
+    if nt < reach {
+        return false;
     }
-    if best + n0.dot(&t) >= p.offsets[0] - tol {
+    if separates(top, nt) {
         return true;
     }
-    for i in 1..p.normals.len() {
-        let n = p.normals[i];
-        let mut cur = n.dot(&place(qv[j]));
-        loop {
-            let nj = if j + 1 == m { 0 } else { j + 1 };
-            let d = n.dot(&place(qv[nj]));
-            if d < cur {
-                cur = d;
-                j = nj;
-            } else {
-                break;
-            }
+    // The run of normals with n·t ≥ reach, forward then backward from `top`.
+    let mut seen = 1;
+    let mut i = top;
+    while seen < n {
+        i = if i + 1 == n { 0 } else { i + 1 };
+        let nt = p.normals[i].dot(&t);
+        if nt < reach {
+            break;
         }
-        if cur + n.dot(&t) >= p.offsets[i] - tol {
+        if separates(i, nt) {
             return true;
         }
+        seen += 1;
+    }
+    let mut i = top;
+    while seen < n {
+        i = if i == 0 { n - 1 } else { i - 1 };
+        let nt = p.normals[i].dot(&t);
+        if nt < reach {
+            break;
+        }
+        if separates(i, nt) {
+            return true;
+        }
+        seen += 1;
     }
     false
+}
+
+/// Closed-form separating axes for two rectangles, `m` placing `q` in `p`'s
+/// frame: apart when the centre offset projected on an axis of either reaches
+/// the sum of their half widths along it, less `tol`.
+#[inline(always)]
+pub(crate) fn rect_rect_overlap(p: &Rect, q: &Rect, m: &Motion, tol: f64) -> bool {
+    let d = m.apply(q.center) - p.center;
+    let uq = Vec2::new(m.c * q.u.x - m.s * q.u.y, m.s * q.u.x + m.c * q.u.y);
+    let (up, vp) = (p.u, Vec2::new(-p.u.y, p.u.x));
+    let vq = Vec2::new(-uq.y, uq.x);
+    // |cos| and |sin| of the angle between the rectangles' axes.
+    let ac = up.dot(&uq).abs();
+    let as_ = vp.dot(&uq).abs();
+    let apart_p = (d.dot(&up).abs() >= p.half.x + q.half.x * ac + q.half.y * as_ - tol)
+        | (d.dot(&vp).abs() >= p.half.y + q.half.x * as_ + q.half.y * ac - tol);
+    let apart_q = (d.dot(&uq).abs() >= q.half.x + p.half.x * ac + p.half.y * as_ - tol)
+        | (d.dot(&vq).abs() >= q.half.y + p.half.x * as_ + p.half.y * ac - tol);
+    !(apart_p | apart_q)
 }
 
 #[cfg(test)]
@@ -156,5 +377,38 @@ mod tests {
         assert!(!sat_overlap(&a, &a, &m, 1e-12));
         let m = Motion { c, s, t: Vec2::new(reach - 1e-9, 0.0) };
         assert!(sat_overlap(&a, &a, &m, 1e-12));
+    }
+
+    #[test]
+    fn pseudo_angle_is_monotone_and_inverted() {
+        let mut last = -1.0;
+        for k in 0..1000 {
+            let a = std::f64::consts::TAU * k as f64 / 1000.0;
+            let p = pseudo_angle(Vec2::new(a.cos(), a.sin()));
+            assert!((0.0..4.0).contains(&p) && p > last, "{k}: {p}");
+            last = p;
+            let d = pseudo_angle_direction(p);
+            assert!((pseudo_angle(d) - p).abs() < 1e-12, "{k}");
+        }
+    }
+
+    #[test]
+    fn closest_normal_matches_a_full_scan() {
+        for n in [3, 4, 5, 8, 13] {
+            let poly = ConvexPolygon::new(
+                (0..n)
+                    .map(|i| {
+                        let a = 0.3 + std::f64::consts::TAU * i as f64 / n as f64;
+                        Vec2::new(a.cos(), 0.7 * a.sin())
+                    })
+                    .collect(),
+            );
+            for k in 0..997 {
+                let a = std::f64::consts::TAU * k as f64 / 997.0;
+                let d = Vec2::new(a.cos(), a.sin()) * (0.5 + k as f64 / 997.0);
+                let best = poly.normals.iter().map(|m| m.dot(&d)).fold(f64::NEG_INFINITY, f64::max);
+                assert_eq!(poly.closest_normal(d).1, best, "n = {n}, k = {k}");
+            }
+        }
     }
 }

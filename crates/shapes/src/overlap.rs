@@ -15,7 +15,7 @@
 //!    end points lie in the other shape; with no crossing, one shape may
 //!    still contain the other, which a point-in-shape test settles.
 
-use crate::convex::{Motion, sat_overlap};
+use crate::convex::{Motion, rect_rect_overlap, rect_star_overlap, sat_overlap};
 use crate::edge::{Arc, Edge, Vec2, cross};
 use crate::intersect::edge_distance;
 use crate::shape::{Collider, Shape};
@@ -101,7 +101,10 @@ pub fn overlaps_within(a: &Shape, b: &Shape, b_in_a: &Pose, relative_tolerance: 
     let m = b_in_a.motion();
     match (&a.collider, &b.collider) {
         (Collider::ConvexPolygon(p), Collider::ConvexPolygon(q)) => sat_overlap(p, q, &m, tol),
-        (Collider::PolygonUnion(ps), Collider::PolygonUnion(qs)) => pieces_overlap(ps, qs, &m, tol),
+        (Collider::PolygonUnion(ps), Collider::PolygonUnion(qs)) => match (&a.rect_star, &b.rect_star) {
+            (Some(x), Some(y)) => rect_star_overlap(x, y, &m, tol),
+            _ => pieces_overlap(ps, qs, &m, tol),
+        },
         (Collider::PolygonUnion(ps), Collider::ConvexPolygon(q)) => {
             pieces_overlap(ps, std::slice::from_ref(q), &m, tol)
         }
@@ -121,8 +124,14 @@ fn pieces_overlap(
     for q in qs {
         let qc = m.apply(q.center);
         for p in ps {
-            let r = p.radius + q.radius;
-            if (qc - p.center).norm_squared() < r * r && sat_overlap(p, q, m, tol) {
+            let hit = match (&p.rect, &q.rect) {
+                (Some(pr), Some(qr)) => rect_rect_overlap(pr, qr, m, tol),
+                _ => {
+                    let r = p.radius + q.radius;
+                    (qc - p.center).norm_squared() < r * r && sat_overlap(p, q, m, tol)
+                }
+            };
+            if hit {
                 return true;
             }
         }

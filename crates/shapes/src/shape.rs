@@ -1,7 +1,7 @@
 //! [`Shape`]: a checked, centred boundary with its exact properties and the
 //! data the overlap test needs.
 
-use crate::convex::ConvexPolygon;
+use crate::convex::{ConvexPolygon, RectStar};
 use crate::edge::{Arc, Edge, Segment, Vec2, cross};
 use crate::error::ShapeError;
 use crate::intersect::{edge_distance, edge_intersections};
@@ -56,6 +56,8 @@ pub struct Shape {
     pub(crate) all_edges: Vec<(Edge, Vec2, f64)>,
     pub(crate) pieces: Vec<MonotonePiece>,
     pub(crate) deep_point: Vec2,
+    /// The convex pieces as rectangles about one centre, when they are.
+    pub(crate) rect_star: Option<RectStar>,
 }
 
 impl Shape {
@@ -146,6 +148,7 @@ impl Shape {
             all_edges: Vec::new(),
             pieces: Vec::new(),
             deep_point: Vec2::zeros(),
+            rect_star: None,
         };
         shape.pieces = monotone_pieces(&shape.boundary);
         for (k, s) in shape.spikes.iter().enumerate() {
@@ -172,6 +175,7 @@ impl Shape {
         shape.collider = if polygon && shape.convex {
             Collider::ConvexPolygon(ConvexPolygon::new(shape.boundary.iter().map(Edge::from).collect()))
         } else if let Some(p) = pieces {
+            shape.rect_star = RectStar::new(&p);
             Collider::PolygonUnion(p)
         } else {
             Collider::General
