@@ -7,7 +7,10 @@
 //! its own included (so `N = 1` is a lattice packing). [`search`] alternates
 //! random particle movements with random cell strains biased to shrink the
 //! cell, adapting the sizes of both, and reports through an [`Observer`]; for
-//! convex shapes it finishes with a fine-tuning pass.
+//! convex shapes it finishes with a fine-tuning pass. Last, [`polish`] takes
+//! the best packing to its jammed optimum by sequential linear programming on
+//! the linearised contacts (any shape: it needs only signed feature
+//! distances), each step checked with the exact overlap predicate.
 //!
 //! The library never prints or opens files, and its random stream is passed
 //! in, so a run depends only on its inputs and seed.
@@ -20,18 +23,20 @@
 //! let square = families::fat_cross(1.0).unwrap();
 //! let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 //! let start = random_start(&square, 1, 0.3, &mut rng);
-//! let schedule = Schedule { quenches: 1, main: Stage { max_cycles: 300, ..Stage::default() }, fine_tune: None };
+//! let schedule = Schedule { quenches: 1, main: Stage { max_cycles: 300, ..Stage::default() }, fine_tune: None, polish: None };
 //! let out = search(&square, start, &schedule, &mut rng, &mut Silent);
 //! assert!(out.phi > 0.9); // squares tile the plane
 //! ```
 
 mod moves;
 mod packing;
+mod polish;
 mod search;
 mod start;
 
 pub use moves::{MoveSizes, StrainStep};
 pub use packing::{Neighbourhood, Packing, lattice_images, wrap_unit};
+pub use polish::{Polish, Polished, polish};
 pub use search::{
     Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, Silent, Stage, search,
     search_from_random,

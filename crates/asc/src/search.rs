@@ -5,6 +5,7 @@
 
 use crate::moves::{MoveSizes, StrainStep};
 use crate::packing::{Neighbourhood, Packing};
+use crate::polish::{Polish, polish};
 use crate::start::random_start;
 use densest_shapes::{Shape, Vec2};
 use nalgebra::Matrix2;
@@ -74,11 +75,18 @@ pub struct Schedule {
     pub main: Stage,
     /// Fine-tuning from the best packing (convex shapes only; `None` skips it).
     pub fine_tune: Option<FineTune>,
+    /// Deterministic polishing of the best packing at the end (`None` skips it).
+    pub polish: Option<Polish>,
 }
 
 impl Default for Schedule {
     fn default() -> Schedule {
-        Schedule { quenches: 8, main: Stage::default(), fine_tune: Some(FineTune::default()) }
+        Schedule {
+            quenches: 8,
+            main: Stage::default(),
+            fine_tune: Some(FineTune::default()),
+            polish: Some(Polish::default()),
+        }
     }
 }
 
@@ -118,6 +126,8 @@ pub enum Phase {
     Main,
     /// Fine-tuning.
     FineTune,
+    /// Polishing by sequential linear programming (one "cycle" per kept step).
+    Polish,
 }
 
 /// What the observer sees after each cycle.
@@ -240,13 +250,15 @@ fn finish<R: Rng>(
     observer: &mut impl Observer,
 ) -> Outcome {
     let shape = state.shape;
-    let stopped = state.run_stage(&schedule.main, Phase::Main, rng, observer);
+    let mut stopped = state.run_stage(&schedule.main, Phase::Main, rng, observer);
     if let Some(ft) = schedule.fine_tune.as_ref().filter(|_| !stopped && shape.is_convex()) {
         let mut from = state.best.clone();
         from.lattice *= 1.0 + ft.expansion;
         state.restart_from(from);
-        let stopped = state.run_stage(&ft.stage, Phase::FineTune, rng, observer);
-        return state.outcome(stopped);
+        stopped = state.run_stage(&ft.stage, Phase::FineTune, rng, observer);
+    }
+    if let Some(p) = schedule.polish.as_ref().filter(|_| !stopped) {
+        stopped = state.polish_best(p, observer);
     }
     state.outcome(stopped)
 }
@@ -290,6 +302,36 @@ impl<'a> Search<'a> {
         from.reduce();
         self.near = Neighbourhood::new(&from, self.radius);
         self.packing = from;
+    }
+
+    /// Polishes the best packing; returns whether the observer asked to stop.
+    fn polish_best(&mut self, settings: &Polish, observer: &mut impl Observer) -> bool {
+        let mut stopped = false;
+        let mut cycle = 0;
+        let area = self.area;
+        let (mut best_all, moves) = (self.best_phi_all, self.trial_moves);
+        let result = polish(self.shape, &self.best, settings, |p| {
+            cycle += 1;
+            let phi = p.density(area);
+            best_all = best_all.max(phi);
+            let progress = Progress {
+                phase: Phase::Polish,
+                cycle,
+                max_cycles: settings.max_iterations,
+                phi,
+                best_phi: best_all,
+                trial_moves: moves,
+            };
+            stopped = observer.cycle(&progress) == Control::Stop;
+            !stopped
+        });
+        let phi = result.packing.density(area);
+        if phi > self.best_phi {
+            self.best_phi = phi;
+            self.best = result.packing;
+            self.best_phi_all = self.best_phi_all.max(phi);
+        }
+        stopped
     }
 
     fn outcome(self, interrupted: bool) -> Outcome {
