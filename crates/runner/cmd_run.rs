@@ -73,6 +73,10 @@ pub fn plan(
 ) -> Result<RunPlan> {
     let sets = parse_sets(sets)?;
     let mut plan = if is_shape_file(file)? { plan_for_shape(file, &sets)? } else { load_run(file, &sets)? };
+    if !sets.is_empty() {
+        // The file's reference belongs to its own parameters, not the overridden ones.
+        plan.reference = reference::lookup(&plan.shape.family, &plan.shape.params)?.map(|e| e.id);
+    }
     if let Some(b) = basis {
         plan.basis = b;
     }
@@ -86,6 +90,16 @@ pub fn plan(
         bail!("{}: seeds must be at least 1", file.display());
     }
     Ok(plan)
+}
+
+/// The plan's given start packing, checked against its basis size.
+pub fn load_start(plan: &RunPlan) -> Result<Option<Packing>> {
+    let Some(path) = &plan.start else { return Ok(None) };
+    let (_, p) = crate::packing_file::read(path)?.to_packing(&path.display().to_string())?;
+    if p.len() != plan.basis {
+        bail!("{}: the start packing has {} particles but basis is {}", path.display(), p.len(), plan.basis);
+    }
+    Ok(Some(p))
 }
 
 /// Observer that feeds the progress bar and watches for Ctrl-C.
@@ -207,21 +221,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     if args.no_fine_tune {
         plan.schedule.fine_tune = None;
     }
-    let start = match &plan.start {
-        Some(path) => {
-            let (_, p) = crate::packing_file::read(path)?.to_packing(&path.display().to_string())?;
-            if p.len() != plan.basis {
-                bail!(
-                    "{}: the start packing has {} particles but basis is {}",
-                    path.display(),
-                    p.len(),
-                    plan.basis
-                );
-            }
-            Some(p)
-        }
-        None => None,
-    };
+    let start = load_start(&plan)?;
     let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&plan.name));
     install_interrupt_handler();
     let t0 = Instant::now();

@@ -7,6 +7,7 @@
 //! orientation below, local maxima and minima marked) into `--out DIR`.
 
 use crate::packing_file::write_atomic;
+use crate::plot::{nice_ticks, trim, xml};
 use crate::shape_file::{load_shape, parse_sets};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, ValueEnum};
@@ -620,25 +621,4 @@ fn plot(body: &Body, kind: LatticeKind, points: &[Point], singular: &[Singular],
     );
     s.push_str("</svg>\n");
     s
-}
-
-fn xml(t: &str) -> String {
-    t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
-}
-
-fn trim(t: f64) -> String {
-    let s = format!("{t:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.to_string() }
-}
-
-/// About five round tick values in `[a, b]`.
-fn nice_ticks(a: f64, b: f64) -> Vec<f64> {
-    let span = (b - a).max(1e-12);
-    let raw = span / 5.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
-    let first = (a / step).ceil() as i64;
-    let last = (b / step).floor() as i64;
-    (first..=last).map(|i| i as f64 * step).collect()
 }

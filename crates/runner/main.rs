@@ -8,13 +8,16 @@ mod cmd_check;
 mod cmd_overlap;
 mod cmd_run;
 mod cmd_shape;
+mod cmd_sweep;
 mod cmd_verify;
 mod lattice_cmd;
 mod packing_file;
 mod picture;
+mod plot;
 mod reference;
 mod run_file;
 mod shape_file;
+mod sweep_file;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -33,6 +36,8 @@ enum Command {
     Shape(cmd_shape::ShapeArgs),
     /// Densest periodic packing search (ASC) from a run or shape file.
     Run(cmd_run::RunArgs),
+    /// Parameter sweep: one run per point, resumable, CSV and plots; or a row workspace.
+    Sweep(cmd_sweep::SweepArgs),
     /// Run reference cases and compare with tabulated densities.
     Check(cmd_check::CheckArgs),
     /// Re-check a packing file: overlaps, φ, smallest gap.
@@ -53,6 +58,7 @@ fn main() -> ExitCode {
         Command::Run(args) => cmd_run::run(args),
         Command::Verify(args) => cmd_verify::run(args),
         Command::Check(args) => cmd_check::run(args),
+        Command::Sweep(args) => cmd_sweep::run(args),
         Command::Lattice(args) => lattice_cmd::run(args),
         Command::Billiards(args) => billiards_cmd::run(args),
     };

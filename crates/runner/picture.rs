@@ -49,6 +49,53 @@ fn outline_path(shape: &Shape, p: Vec2, theta: f64) -> (String, Vec<(Vec2, Vec2)
 /// The packing's cell and its 3×3 neighbourhood of images, particles
 /// coloured by basis index, with `caption` underneath.
 pub fn svg(shape: &Shape, packing: &Packing, caption: &str) -> String {
+    let (body, w, h) = panel(shape, packing, caption, "view");
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\" viewBox=\"0 0 {w:.0} {h:.0}\">\n{body}</svg>\n"
+    )
+}
+
+/// Several packings side by side, `columns` to a row, each panel `width`
+/// pixels wide: a sweep's contact sheet.
+pub fn contact_sheet(panels: &[(&Shape, &Packing, String)], columns: usize, width: f64) -> String {
+    let columns = columns.max(1);
+    let drawn: Vec<(String, f64, f64)> = panels
+        .iter()
+        .enumerate()
+        .map(|(i, (shape, packing, caption))| panel(shape, packing, caption, &format!("view{i}")))
+        .collect();
+    let scale = |w: f64| width / w;
+    let row_heights: Vec<f64> = drawn
+        .chunks(columns)
+        .map(|row| row.iter().map(|(_, w, h)| h * scale(*w)).fold(0.0, f64::max))
+        .collect();
+    let total_h: f64 = row_heights.iter().sum();
+    let total_w = width * columns.min(drawn.len().max(1)) as f64;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total_w:.0}" height="{total_h:.0}" viewBox="0 0 {total_w:.0} {total_h:.0}">"#
+    );
+    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let mut y = 0.0;
+    for (row, height) in drawn.chunks(columns).zip(&row_heights) {
+        for (j, (body, w, h)) in row.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                r#"<svg x="{:.1}" y="{y:.1}" width="{width:.1}" height="{:.1}" viewBox="0 0 {w:.1} {h:.1}">{body}</svg>"#,
+                width * j as f64,
+                h * scale(*w)
+            );
+        }
+        y += height;
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// The drawing of one packing without the enclosing document: its SVG
+/// elements, width and height; `clip_id` must be unique in the document.
+fn panel(shape: &Shape, packing: &Packing, caption: &str, clip_id: &str) -> (String, f64, f64) {
     let a: Vec2 = packing.lattice.column(0).into();
     let b: Vec2 = packing.lattice.column(1).into();
     let r = shape.circumradius();
@@ -77,22 +124,14 @@ pub fn svg(shape: &Shape, packing: &Packing, caption: &str) -> String {
     let (img_w, img_h) = (w * scale, h * scale);
     let caption_h = 40.0;
     let mut out = String::new();
+    let _ = writeln!(out, r#"<rect width="{img_w:.1}" height="{:.1}" fill="white"/>"#, img_h + caption_h);
     let _ = writeln!(
         out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{:.0}" height="{:.0}" viewBox="0 0 {:.0} {:.0}">"#,
-        img_w,
-        img_h + caption_h,
-        img_w,
-        img_h + caption_h
-    );
-    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = writeln!(
-        out,
-        r#"<defs><clipPath id="view"><rect width="{img_w:.1}" height="{img_h:.1}"/></clipPath></defs>"#
+        r#"<defs><clipPath id="{clip_id}"><rect width="{img_w:.1}" height="{img_h:.1}"/></clipPath></defs>"#
     );
     let _ = writeln!(
         out,
-        r#"<g clip-path="url(#view)"><g transform="translate({:.4} {:.4}) scale({scale:.6} {:.6})">"#,
+        r#"<g clip-path="url(#{clip_id})"><g transform="translate({:.4} {:.4}) scale({scale:.6} {:.6})">"#,
         -lo.x * scale,
         hi.y * scale,
         -scale
@@ -133,14 +172,9 @@ pub fn svg(shape: &Shape, packing: &Packing, caption: &str) -> String {
         out,
         r#"<text x="10" y="{:.0}" font-family="DejaVu Sans, sans-serif" font-size="18">{}</text>"#,
         img_h + 27.0,
-        xml_escape(caption)
+        crate::plot::xml(caption)
     );
-    out.push_str("</svg>\n");
-    out
-}
-
-fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    (out, img_w, img_h + caption_h)
 }
 
 /// Renders an SVG document to PNG bytes.

@@ -16,6 +16,18 @@ pub struct Entry {
     pub phi_exact: Option<f64>,
     /// Where it is printed.
     pub source: Option<String>,
+    /// The tables' shape name (`pentagon`, `fat_cross`, `curved_triangle_concave`, ...).
+    #[serde(default)]
+    pub shape: Option<String>,
+    /// What kind of number it is (an analytic optimum, a paper's own run, ...).
+    #[serde(default)]
+    pub kind: Option<String>,
+    /// How the independent check came out (`reproduced`, `inconsistent`, ...).
+    #[serde(default)]
+    pub check: Option<String>,
+    /// The shape parameters the value belongs to.
+    #[serde(default)]
+    pub params: toml::Table,
 }
 
 impl Entry {
@@ -46,6 +58,41 @@ pub fn load() -> Result<Vec<Entry>> {
     let text = std::fs::read_to_string(&path).with_context(|| format!("{}: cannot read", path.display()))?;
     let t: Tables = toml::from_str(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
     Ok(t.entry)
+}
+
+/// The seed tables' name for a shape family with these parameters, and the
+/// parameter that identifies it there (`None` for custom shapes).
+fn table_shape(family: &str, params: &[(String, f64)]) -> Option<&'static str> {
+    let has = |key: &str| params.iter().any(|(k, _)| k == key);
+    let sides = params.iter().find(|(k, _)| k == "sides").map(|(_, v)| *v);
+    match family {
+        "regular_polygon" if sides == Some(5.0) => Some("pentagon"),
+        "regular_polygon" if sides == Some(8.0) => Some("octagon"),
+        "fat_cross" => Some("fat_cross"),
+        "curved_triangle" if has("k_prime") => Some("curved_triangle_concave"),
+        "curved_triangle" => Some("curved_triangle"),
+        "moon" => Some("moon"),
+        _ => None,
+    }
+}
+
+/// The tabulated density of a family member, found by its parameters: the
+/// entry with the same shape and parameter values (to 1e-9), preferring an
+/// analytic optimum over a paper's own run. `None` when nothing is tabulated.
+pub fn lookup(family: &str, params: &[(String, f64)]) -> Result<Option<Entry>> {
+    let Some(shape) = table_shape(family, params) else { return Ok(None) };
+    let matches = |e: &Entry| {
+        e.shape.as_deref() == Some(shape)
+            && params.iter().filter(|(k, _)| k != "sides").all(|(k, v)| {
+                let tabulated =
+                    e.params.get(k).and_then(|t| t.as_float().or(t.as_integer().map(|i| i as f64)));
+                tabulated.is_some_and(|t| (t - v).abs() <= 1e-9)
+            })
+    };
+    let analytic = |e: &Entry| e.kind.as_deref().is_some_and(|k| k.starts_with("analytic"));
+    let mut found: Vec<Entry> = load()?.into_iter().filter(matches).collect();
+    found.sort_by_key(|e| !analytic(e));
+    Ok(found.into_iter().next())
 }
 
 /// The entry with this id.

@@ -1,0 +1,499 @@
+//! `densest sweep`: one ASC run per point of a parameter sweep.
+//!
+//! A sweep lives in a directory laid out as a workspace of glotzerlab's
+//! `row`, whether it runs here or through Slurm:
+//!
+//! ```text
+//! DIR/inputs/          copies of the base run file and shape file
+//! DIR/workspace/POINT/ value.json (immutable: params, basis, seeds),
+//!                      best.json/svg/png and, written last, result.json
+//! DIR/workflow.toml    row's action: `densest sweep --point DIR/workspace/POINT`
+//! DIR/sweep.csv, sweep.svg/png, contact_sheet.svg/png
+//! ```
+//!
+//! A point is finished when its `result.json` exists; every file is written
+//! atomically, so a rerun after a crash or `kill -9` skips finished points
+//! and redoes only the one that was cut short.
+
+use crate::cmd_run::{
+    INTERRUPTED, best_of, install_interrupt_handler, load_start, run_seeds, seed_bar, write_outputs,
+};
+use crate::packing_file::{PackingJson, write_atomic};
+use crate::picture;
+use crate::plot::{Series, Tabulated, sweep_plot};
+use crate::reference;
+use crate::run_file::{RunPlan, is_shape_file, load_run, plan_for_shape};
+use crate::sweep_file::{PointValue, SweepSpec, check_basis, from_command_line, is_sweep_file, load_sweep};
+use anyhow::{Context, Result, anyhow, bail};
+use clap::Args;
+use densest_asc::Packing;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::Ordering;
+use std::time::Instant;
+
+/// Arguments of `densest sweep`.
+#[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("mode").args(["file", "collect", "point"]).required(true)))]
+pub struct SweepArgs {
+    /// Sweep file (`runs/sweep_*.toml`), or a run or shape file with `--param`.
+    file: Option<PathBuf>,
+    /// A parameter and its values: `w=0.2,0.3` or a range `k=-0.9:0.95:38`.
+    #[arg(long = "param", value_name = "KEY=VALUES")]
+    params: Vec<String>,
+    /// Basis sizes, e.g. `1,2,4` [default: the file's].
+    #[arg(long, value_delimiter = ',')]
+    basis: Vec<usize>,
+    /// Seeds per point [default: the file's].
+    #[arg(long)]
+    seeds: Option<u64>,
+    /// Sweep directory [default: out/<name>].
+    #[arg(long, conflicts_with = "workspace")]
+    out: Option<PathBuf>,
+    /// Only write a row workspace in DIR (submit it with `row submit`).
+    #[arg(long, value_name = "DIR")]
+    workspace: Option<PathBuf>,
+    /// Gather the finished points of a sweep directory into its CSV and plots.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["params", "basis", "seeds", "out", "workspace"])]
+    collect: Option<PathBuf>,
+    /// Run one point directory of a workspace (what row's action calls).
+    #[arg(long, value_name = "POINT_DIR", conflicts_with_all = ["params", "basis", "seeds", "out", "workspace"])]
+    point: Option<PathBuf>,
+}
+
+/// What `sweep.json` records about the sweep as a whole.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepInfo {
+    title: String,
+    /// Swept parameter names, in order; the first is the plot's x axis.
+    params: Vec<String>,
+    /// Where the base file was copied from.
+    source: String,
+}
+
+/// A finished point (`result.json`).
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointResult {
+    #[serde(flatten)]
+    value: PointValue,
+    phi: f64,
+    best_seed: u64,
+    elapsed_s: f64,
+    reference: Option<ReferenceJson>,
+    runs: Vec<SeedJson>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ReferenceJson {
+    id: String,
+    phi: f64,
+    check: Option<String>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SeedJson {
+    seed: u64,
+    phi: f64,
+    elapsed_s: f64,
+    trial_moves: u64,
+}
+
+const INPUTS: &str = "inputs";
+const WORKSPACE: &str = "workspace";
+const VALUE: &str = "value.json";
+const RESULT: &str = "result.json";
+
+/// Runs `densest sweep`.
+pub fn run(args: SweepArgs) -> Result<ExitCode> {
+    if let Some(point) = &args.point {
+        install_interrupt_handler();
+        return Ok(match run_point(point)? {
+            Some(_) => ExitCode::SUCCESS,
+            None => ExitCode::from(130),
+        });
+    }
+    if let Some(dir) = &args.collect {
+        return collect(dir, true);
+    }
+    let file = args.file.as_ref().expect("clap requires a mode");
+    let mut spec = if is_sweep_file(file)? {
+        let mut spec = load_sweep(file)?;
+        if !args.params.is_empty() {
+            let cli = from_command_line(&spec.base, &args.params, &[], None)?;
+            for (key, values) in cli.params {
+                match spec.params.iter_mut().find(|(k, _)| *k == key) {
+                    Some(slot) => slot.1 = values,
+                    None => spec.params.push((key, values)),
+                }
+            }
+        }
+        spec
+    } else {
+        from_command_line(file, &args.params, &[], None)?
+    };
+    if !args.basis.is_empty() {
+        check_basis(&args.basis).map_err(|e| anyhow!("--basis: {e}"))?;
+        spec.basis = args.basis.clone();
+    }
+    if let Some(seeds) = args.seeds {
+        if seeds == 0 {
+            bail!("--seeds 0: must be at least 1");
+        }
+        spec.seeds = Some(seeds);
+    }
+    let name = file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into());
+    if let Some(dir) = &args.workspace {
+        let points = prepare(&spec, dir)?;
+        println!("wrote a row workspace with {} points in {}", points.len(), dir.display());
+        println!("submit it with:  cd {} && row submit", dir.display());
+        println!("gather it with:  densest sweep --collect {}", dir.display());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(name));
+    let points = prepare(&spec, &dir)?;
+    install_interrupt_handler();
+    let t0 = Instant::now();
+    let total = points.len();
+    for (i, point) in points.iter().enumerate() {
+        let label = point.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        if point.join(RESULT).exists() {
+            println!("[{}/{total}] {label}: finished earlier, skipped", i + 1);
+            continue;
+        }
+        match run_point(point)? {
+            Some(r) => println!("[{}/{total}] {label}: {}", i + 1, summary(&r)),
+            None => {
+                println!("[{}/{total}] {label}: interrupted (rerun the same command to go on)", i + 1);
+                collect(&dir, false)?;
+                return Ok(ExitCode::from(130));
+            }
+        }
+    }
+    println!("sweep of {total} points in {:.1} s", t0.elapsed().as_secs_f64());
+    collect(&dir, false)
+}
+
+fn summary(r: &PointResult) -> String {
+    let mut s = format!("φ = {:.12} (seed {}, {:.1} s)", r.phi, r.best_seed, r.elapsed_s);
+    if let Some(t) = &r.reference {
+        let _ = write!(s, "  tabulated {} = {}  difference {:+.3e}", t.id, t.phi, r.phi - t.phi);
+    }
+    s
+}
+
+/// Writes (or checks) the sweep directory: inputs, workflow, one directory
+/// per point with its value file. Returns the point directories in order.
+fn prepare(spec: &SweepSpec, dir: &Path) -> Result<Vec<PathBuf>> {
+    let inputs = dir.join(INPUTS);
+    let copies = input_copies(&spec.base)?;
+    for (file, text) in &copies {
+        let path = inputs.join(file);
+        match std::fs::read_to_string(&path) {
+            Ok(old) if old != *text => bail!(
+                "{}: the sweep directory holds a different sweep ({} differs from {}); use another --out or remove it",
+                dir.display(),
+                path.display(),
+                spec.base.display()
+            ),
+            Ok(_) => {}
+            Err(_) => write_atomic(&path, text.as_bytes())?,
+        }
+    }
+    let plan = base_plan(&inputs, &[])?;
+    let info = SweepInfo {
+        title: spec.title.clone(),
+        params: spec.params.iter().map(|(k, _)| k.clone()).collect(),
+        source: spec.base.display().to_string(),
+    };
+    write_atomic(&dir.join("sweep.json"), serde_json::to_string_pretty(&info)?.as_bytes())?;
+    write_atomic(&dir.join("workflow.toml"), workflow()?.as_bytes())?;
+    let mut dirs = Vec::new();
+    for point in spec.points(plan.basis, plan.seeds) {
+        // Fail before any run if a point cannot be built.
+        base_plan(&inputs, &point.sets())?;
+        let pdir = dir.join(WORKSPACE).join(point.label());
+        let value_path = pdir.join(VALUE);
+        let text = serde_json::to_string_pretty(&point)? + "\n";
+        match std::fs::read_to_string(&value_path) {
+            Ok(old) if old != text => bail!(
+                "{}: this point was set up with other values (seeds?); value files never change: use another --out or remove the directory",
+                value_path.display()
+            ),
+            Ok(_) => {}
+            Err(_) => write_atomic(&value_path, text.as_bytes())?,
+        }
+        dirs.push(pdir);
+    }
+    Ok(dirs)
+}
+
+/// The files copied into `inputs/`: the base run file with its shape (and
+/// start packing) renamed beside it, or the shape file alone.
+fn input_copies(base: &Path) -> Result<Vec<(&'static str, String)>> {
+    let name = base.display().to_string();
+    let text = std::fs::read_to_string(base).with_context(|| format!("{name}: cannot read"))?;
+    if is_shape_file(base)? {
+        return Ok(vec![("shape.toml", text)]);
+    }
+    // Validate it as a run file first, so errors name the original file.
+    load_run(base, &[])?;
+    let mut table: toml::Table = toml::from_str(&text).map_err(|e| anyhow!("{name}: {e}"))?;
+    let dir = base.parent().unwrap_or(Path::new("."));
+    let mut copies = Vec::new();
+    let shape = table.get("shape").and_then(|v| v.as_str()).ok_or_else(|| anyhow!("{name}: no `shape`"))?;
+    let shape_text = std::fs::read_to_string(dir.join(shape))
+        .with_context(|| format!("{name}: cannot read the shape file {shape}"))?;
+    copies.push(("shape.toml", shape_text));
+    table.insert("shape".into(), "shape.toml".into());
+    if let Some(start) = table.get_mut("start").and_then(|s| s.as_table_mut()) {
+        let packing = start.get("packing").and_then(|v| v.as_str()).unwrap_or_default().to_string();
+        let packing_text = std::fs::read_to_string(dir.join(&packing))
+            .with_context(|| format!("{name}: cannot read the start packing {packing}"))?;
+        copies.push(("start.json", packing_text));
+        start.insert("packing".into(), "start.json".into());
+    }
+    let header = format!("# Copied from {name} by `densest sweep`; paths point at the copies beside it.\n");
+    copies.push(("run.toml", header + &toml::to_string(&table)?));
+    Ok(copies)
+}
+
+/// The base plan of a sweep directory's inputs, with parameter overrides.
+fn base_plan(inputs: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
+    let run = inputs.join("run.toml");
+    if run.exists() { load_run(&run, sets) } else { plan_for_shape(&inputs.join("shape.toml"), sets) }
+}
+
+/// row's `workflow.toml`: one action running this `densest` on each point.
+fn workflow() -> Result<String> {
+    let exe = std::env::current_exe().context("cannot find the path of the densest binary")?;
+    let exe = exe.display().to_string();
+    if exe.contains(['{', '}', '"']) {
+        bail!("the densest binary's path {exe:?} contains characters row templates cannot hold");
+    }
+    Ok(format!(
+        r#"# A glotzerlab `row` project: `row submit` runs each point directory's ASC
+# search (through Slurm where row is set up for it); a point is complete when
+# its result.json exists. Gather the results with `densest sweep --collect .`.
+[workspace]
+path = "{WORKSPACE}"
+value_file = "{VALUE}"
+
+[[action]]
+name = "densest"
+command = "{exe} sweep --point {{workspace_path}}/{{directory}}"
+products = ["best.json", "{RESULT}"]
+
+[action.resources]
+processes.per_submission = 1
+threads_per_process = 2
+walltime.per_directory = "01:00:00"
+
+[action.group]
+maximum_size = 1
+"#
+    ))
+}
+
+/// Runs one point directory: all its seeds in parallel, then best.json and
+/// pictures, then result.json. `None` if interrupted (result.json is then
+/// not written, so the point stays unfinished).
+fn run_point(pdir: &Path) -> Result<Option<PointResult>> {
+    let value_path = pdir.join(VALUE);
+    let text = std::fs::read_to_string(&value_path)
+        .with_context(|| format!("{}: cannot read the point's value file", value_path.display()))?;
+    let value: PointValue =
+        serde_json::from_str(&text).map_err(|e| anyhow!("{}: {e}", value_path.display()))?;
+    if value.basis == 0 || value.seeds == 0 {
+        bail!("{}: basis and seeds must be at least 1", value_path.display());
+    }
+    let root = pdir.parent().and_then(Path::parent).unwrap_or(Path::new("."));
+    let mut plan = base_plan(&root.join(INPUTS), &value.sets())?;
+    plan.basis = value.basis;
+    plan.seeds = value.seeds;
+    let entry = reference::lookup(&plan.shape.family, &plan.shape.params)?;
+    let start = load_start(&plan)?;
+    let t0 = Instant::now();
+    let bar = seed_bar(plan.seeds);
+    let results = run_seeds(&plan, start.as_ref(), entry.as_ref().and_then(|e| e.value()), &bar);
+    bar.finish_and_clear();
+    let best = best_of(&results);
+    let shape = &plan.shape.shape;
+    let mut json =
+        PackingJson::new(&best.outcome.best, shape, &plan.shape.family, &plan.shape.params, Some(best.seed));
+    json.interrupted = INTERRUPTED.load(Ordering::SeqCst) || best.outcome.interrupted;
+    write_outputs(pdir, &json, shape, &best.outcome.best)?;
+    if json.interrupted {
+        return Ok(None);
+    }
+    let result = PointResult {
+        value,
+        phi: best.outcome.phi,
+        best_seed: best.seed,
+        elapsed_s: t0.elapsed().as_secs_f64(),
+        reference: entry
+            .and_then(|e| e.value().map(|phi| ReferenceJson { id: e.id.clone(), phi, check: e.check })),
+        runs: results
+            .iter()
+            .map(|r| SeedJson {
+                seed: r.seed,
+                phi: r.outcome.phi,
+                elapsed_s: r.elapsed.as_secs_f64(),
+                trial_moves: r.outcome.trial_moves,
+            })
+            .collect(),
+    };
+    write_atomic(&pdir.join(RESULT), (serde_json::to_string_pretty(&result)? + "\n").as_bytes())?;
+    Ok(Some(result))
+}
+
+/// The points of a sweep directory.
+struct Points {
+    /// Finished points, in numeric order of their parameters.
+    done: Vec<(PathBuf, PointResult)>,
+    /// Point directories without a result yet.
+    pending: Vec<PathBuf>,
+}
+
+/// Reads every point of a sweep directory.
+fn read_points(dir: &Path) -> Result<Points> {
+    let ws = dir.join(WORKSPACE);
+    let entries = std::fs::read_dir(&ws)
+        .with_context(|| format!("{}: not a sweep directory (no {WORKSPACE}/)", dir.display()))?;
+    let mut done = Vec::new();
+    let mut pending = Vec::new();
+    for entry in entries {
+        let p = entry.with_context(|| format!("{}: cannot list", ws.display()))?.path();
+        if !p.join(VALUE).exists() {
+            continue;
+        }
+        let rp = p.join(RESULT);
+        if rp.exists() {
+            let text =
+                std::fs::read_to_string(&rp).with_context(|| format!("{}: cannot read", rp.display()))?;
+            let r: PointResult = serde_json::from_str(&text).map_err(|e| anyhow!("{}: {e}", rp.display()))?;
+            done.push((p, r));
+        } else {
+            pending.push(p);
+        }
+    }
+    // Numeric order: parameters in name order, then basis.
+    let key = |r: &PointResult| {
+        r.value.params.values().copied().chain([r.value.basis as f64]).collect::<Vec<f64>>()
+    };
+    done.sort_by(|a, b| {
+        key(&a.1)
+            .iter()
+            .zip(&key(&b.1))
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    pending.sort();
+    Ok(Points { done, pending })
+}
+
+/// Writes sweep.csv, the plot and the contact sheet from the finished points.
+fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
+    let info_path = dir.join("sweep.json");
+    let info: SweepInfo = serde_json::from_str(
+        &std::fs::read_to_string(&info_path)
+            .with_context(|| format!("{}: not a sweep directory", info_path.display()))?,
+    )
+    .map_err(|e| anyhow!("{}: {e}", info_path.display()))?;
+    let Points { done, pending } = read_points(dir)?;
+    let keys = &info.params;
+    let mut csv = String::new();
+    for k in keys {
+        let _ = write!(csv, "{k},");
+    }
+    csv.push_str("basis,seeds,phi,best_seed,reference,tabulated_phi,difference,reference_check,seconds\n");
+    for (_, r) in &done {
+        for k in keys {
+            let _ = write!(csv, "{},", r.value.params.get(k).map_or(String::new(), |v| v.to_string()));
+        }
+        let (id, tab, diff, check) = match &r.reference {
+            Some(t) => (
+                t.id.clone(),
+                t.phi.to_string(),
+                format!("{:+.3e}", r.phi - t.phi),
+                t.check.clone().unwrap_or_default(),
+            ),
+            None => Default::default(),
+        };
+        let _ = writeln!(
+            csv,
+            "{},{},{:.12},{},{id},{tab},{diff},{},{:.2}",
+            r.value.basis,
+            r.value.seeds,
+            r.phi,
+            r.best_seed,
+            check.replace(',', ";"),
+            r.elapsed_s
+        );
+    }
+    write_atomic(&dir.join("sweep.csv"), csv.as_bytes())?;
+    let x_key = keys.first().cloned().unwrap_or_default();
+    let mut series: Vec<Series> = Vec::new();
+    let mut tabulated: Vec<Tabulated> = Vec::new();
+    for (_, r) in &done {
+        let Some(&x) = r.value.params.get(&x_key) else { continue };
+        let others: Vec<String> =
+            r.value.params.iter().filter(|(k, _)| **k != x_key).map(|(k, v)| format!("{k} = {v}")).collect();
+        let label =
+            std::iter::once(format!("N = {}", r.value.basis)).chain(others).collect::<Vec<_>>().join(", ");
+        let tab = r.reference.as_ref().map(|t| t.phi);
+        match series.iter_mut().find(|s| s.label == label) {
+            Some(s) => s.points.push((x, r.phi, tab)),
+            None => series.push(Series { label, points: vec![(x, r.phi, tab)] }),
+        }
+        if let Some(t) = &r.reference
+            && !tabulated.iter().any(|q| q.x == x && q.phi == t.phi)
+        {
+            let trusted = t.check.as_deref().is_none_or(|c| c.starts_with("reproduced") || c == "consistent");
+            tabulated.push(Tabulated { x, phi: t.phi, trusted });
+        }
+    }
+    if !done.is_empty() {
+        let svg = sweep_plot(&info.title, &x_key, &series, &tabulated);
+        write_atomic(&dir.join("sweep.svg"), svg.as_bytes())?;
+        write_atomic(&dir.join("sweep.png"), &picture::png(&svg)?)?;
+    }
+    let mut packings: Vec<(densest_shapes::Shape, Packing, String)> = Vec::new();
+    for (p, r) in &done {
+        let path = p.join("best.json");
+        let (shape, packing) = crate::packing_file::read(&path)?.to_packing(&path.display().to_string())?;
+        let params: Vec<String> = r.value.params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+        packings.push((
+            shape,
+            packing,
+            format!("{}, N = {}: φ = {:.9}", params.join(", "), r.value.basis, r.phi),
+        ));
+    }
+    if !packings.is_empty() {
+        let panels: Vec<_> = packings.iter().map(|(s, p, c)| (s, p, c.clone())).collect();
+        let sheet = picture::contact_sheet(&panels, 4, 320.0);
+        write_atomic(&dir.join("contact_sheet.svg"), sheet.as_bytes())?;
+        write_atomic(&dir.join("contact_sheet.png"), &picture::png(&sheet)?)?;
+    }
+    if report {
+        for (_, r) in &done {
+            println!("{}", summary(r));
+        }
+    }
+    println!(
+        "wrote {}/sweep.csv, sweep.svg, sweep.png, contact_sheet.svg/png: {} points finished{}",
+        dir.display(),
+        done.len(),
+        if pending.is_empty() { String::new() } else { format!(", {} not yet", pending.len()) }
+    );
+    for p in &pending {
+        println!("  not finished: {}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,370 @@
+//! Sweep files (`runs/sweep_*.toml`) and the command-line form of a sweep:
+//! which shape parameters, basis sizes and seed counts it covers, and the
+//! points (one run each) they make.
+//!
+//! A sweep file names a base run file (its schedule is used for every
+//! point) or a bare shape file, and the values to sweep:
+//!
+//! ```toml
+//! title = "Fat crosses, Table II"
+//! run = "fat_cross_w0.3_N1.toml"       # or: shape = "../shapes/fat_cross.toml"
+//! basis = [1]                          # or one number; default: the base's
+//! seeds = 4                            # default: the base's
+//! [param]
+//! w = [0.1, 0.2, 0.3]                  # a list, one number, or "A:B:N"
+//! ```
+
+use crate::shape_file::line_of;
+use anyhow::{Result, anyhow, bail};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// Shape parameters a sweep may vary.
+const SWEEPABLE: [&str; 4] = ["w", "k", "k_prime", "sides"];
+
+/// Most points one sweep may hold (a typo guard for ranges).
+const MAX_POINTS: usize = 10_000;
+
+/// A resolved sweep: the base file and the values it covers.
+#[derive(Debug, Clone)]
+pub struct SweepSpec {
+    /// Title for the plot and tables.
+    pub title: String,
+    /// The base run file or shape file.
+    pub base: PathBuf,
+    /// Swept parameters in order, each with its values.
+    pub params: Vec<(String, Vec<f64>)>,
+    /// Basis sizes (empty: the base's own).
+    pub basis: Vec<usize>,
+    /// Seeds per point (`None`: the base's own).
+    pub seeds: Option<u64>,
+}
+
+/// One point of a sweep: parameter values, basis size and seed count.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointValue {
+    /// Parameter values, by name.
+    pub params: BTreeMap<String, f64>,
+    /// Particles per cell.
+    pub basis: usize,
+    /// Seeds 1..=S.
+    pub seeds: u64,
+}
+
+impl PointValue {
+    /// The parameters as `--set` overrides.
+    pub fn sets(&self) -> Vec<(String, f64)> {
+        self.params.iter().map(|(k, v)| (k.clone(), *v)).collect()
+    }
+
+    /// Directory name: `w0.3_N1`, `k-0.5_N2`.
+    pub fn label(&self) -> String {
+        let mut parts: Vec<String> = self.params.iter().map(|(k, v)| format!("{k}{v}")).collect();
+        parts.push(format!("N{}", self.basis));
+        parts.join("_")
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum ValuesSpec {
+    One(f64),
+    List(Vec<f64>),
+    Range(String),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum BasisSpec {
+    One(usize),
+    List(Vec<usize>),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    title: Option<String>,
+    run: Option<Spanned<PathBuf>>,
+    shape: Option<Spanned<PathBuf>>,
+    basis: Option<Spanned<BasisSpec>>,
+    seeds: Option<Spanned<u64>>,
+    param: BTreeMap<String, Spanned<ValuesSpec>>,
+}
+
+/// Whether a TOML file is a sweep file (it has a `[param]` table).
+pub fn is_sweep_file(path: &Path) -> Result<bool> {
+    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("{}: cannot read: {e}", path.display()))?;
+    let table: toml::Table =
+        toml::from_str(&text).map_err(|e| anyhow!("{}: {}", path.display(), e.to_string().trim_end()))?;
+    Ok(table.contains_key("param"))
+}
+
+/// Reads a sweep file.
+pub fn load_sweep(path: &Path) -> Result<SweepSpec> {
+    let name = path.display().to_string();
+    let text =
+        std::fs::read_to_string(path).map_err(|e| anyhow!("{name}: cannot read the sweep file: {e}"))?;
+    let file: SweepFile =
+        toml::from_str(&text).map_err(|e| anyhow!("{name}: {}", e.to_string().trim_end()))?;
+    let at = |span: std::ops::Range<usize>| format!("{name}: line {}", line_of(&text, span.start));
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let base = match (&file.run, &file.shape) {
+        (Some(_), Some(_)) => bail!("{name}: give either `run` or `shape`, not both"),
+        (None, None) => {
+            bail!("{name}: a sweep needs a base: `run = \"RUN.toml\"` or `shape = \"SHAPE.toml\"`")
+        }
+        (Some(f), None) | (None, Some(f)) => {
+            let p = dir.join(f.get_ref());
+            if !p.exists() {
+                bail!("{}: file {} does not exist", at(f.span()), p.display());
+            }
+            p
+        }
+    };
+    if file.param.is_empty() {
+        bail!("{name}: [param] is empty: name at least one parameter to sweep");
+    }
+    let mut params = Vec::new();
+    for (key, values) in &file.param {
+        let here = at(values.span());
+        let list = match values.get_ref() {
+            ValuesSpec::One(v) => vec![*v],
+            ValuesSpec::List(v) => v.clone(),
+            ValuesSpec::Range(r) => parse_range(r).map_err(|e| anyhow!("{here}: param.{key}: {e}"))?,
+        };
+        params.push((key.clone(), check_values(key, list).map_err(|e| anyhow!("{here}: {e}"))?));
+    }
+    let basis = match &file.basis {
+        None => Vec::new(),
+        Some(b) => {
+            let list = match b.get_ref() {
+                BasisSpec::One(n) => vec![*n],
+                BasisSpec::List(l) => l.clone(),
+            };
+            check_basis(&list).map_err(|e| anyhow!("{}: {e}", at(b.span())))?;
+            list
+        }
+    };
+    let seeds = match &file.seeds {
+        Some(s) if *s.get_ref() == 0 => bail!("{}: seeds = 0: must be at least 1", at(s.span())),
+        s => s.as_ref().map(|s| *s.get_ref()),
+    };
+    let title = file.title.clone().unwrap_or_else(|| stem(path));
+    let spec = SweepSpec { title, base, params, basis, seeds };
+    check_size(&spec).map_err(|e| anyhow!("{name}: {e}"))?;
+    Ok(spec)
+}
+
+/// A sweep from the command line: a run or shape file and `--param KEY=VALUES`
+/// (comma list or `A:B:N`), `--basis 1,2,4`, `--seeds S`.
+pub fn from_command_line(
+    base: &Path,
+    params: &[String],
+    basis: &[usize],
+    seeds: Option<u64>,
+) -> Result<SweepSpec> {
+    if !base.exists() {
+        bail!("{}: no such file", base.display());
+    }
+    if params.is_empty() {
+        bail!(
+            "{}: give the values to sweep with --param KEY=VALUES (e.g. --param w=0.2,0.3)",
+            base.display()
+        );
+    }
+    let mut parsed: Vec<(String, Vec<f64>)> = Vec::new();
+    for p in params {
+        let (key, values) =
+            p.split_once('=').ok_or_else(|| anyhow!("--param {p:?}: expected KEY=VALUES, e.g. w=0.2,0.3"))?;
+        let key = key.trim().to_string();
+        if parsed.iter().any(|(k, _)| *k == key) {
+            bail!("--param {key}: given twice");
+        }
+        let list = if values.contains(':') {
+            parse_range(values).map_err(|e| anyhow!("--param {p:?}: {e}"))?
+        } else {
+            values
+                .split(',')
+                .map(|v| parse_number(v).map_err(|e| anyhow!("--param {p:?}: {e}")))
+                .collect::<Result<Vec<f64>>>()?
+        };
+        parsed.push((key.clone(), check_values(&key, list).map_err(|e| anyhow!("--param {p:?}: {e}"))?));
+    }
+    check_basis(basis).map_err(|e| anyhow!("--basis: {e}"))?;
+    if seeds == Some(0) {
+        bail!("--seeds 0: must be at least 1");
+    }
+    let spec = SweepSpec {
+        title: stem(base),
+        base: base.to_path_buf(),
+        params: parsed,
+        basis: basis.to_vec(),
+        seeds,
+    };
+    check_size(&spec)?;
+    Ok(spec)
+}
+
+impl SweepSpec {
+    /// Every point: the product of all parameter values and basis sizes,
+    /// with `default_basis`/`default_seeds` where the sweep gives none.
+    pub fn points(&self, default_basis: usize, default_seeds: u64) -> Vec<PointValue> {
+        let basis = if self.basis.is_empty() { vec![default_basis] } else { self.basis.clone() };
+        let mut combos: Vec<BTreeMap<String, f64>> = vec![BTreeMap::new()];
+        for (key, values) in &self.params {
+            combos = combos
+                .into_iter()
+                .flat_map(|c| {
+                    values.iter().map(move |v| {
+                        let mut c = c.clone();
+                        c.insert(key.clone(), *v);
+                        c
+                    })
+                })
+                .collect();
+        }
+        combos
+            .into_iter()
+            .flat_map(|params| {
+                basis.iter().map(move |&b| PointValue {
+                    params: params.clone(),
+                    basis: b,
+                    seeds: self.seeds.unwrap_or(default_seeds),
+                })
+            })
+            .collect()
+    }
+}
+
+fn stem(path: &Path) -> String {
+    path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into())
+}
+
+fn check_values(key: &str, values: Vec<f64>) -> Result<Vec<f64>> {
+    if !SWEEPABLE.contains(&key) {
+        bail!("unknown parameter `{key}` (expected one of {})", SWEEPABLE.join(", "));
+    }
+    if values.is_empty() {
+        bail!("`{key}` has no values");
+    }
+    if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+        bail!("`{key}` = {v}: must be a finite number");
+    }
+    for (i, v) in values.iter().enumerate() {
+        if values[..i].contains(v) {
+            bail!("`{key}` = {v} is listed twice");
+        }
+    }
+    Ok(values)
+}
+
+/// Refuses a basis list with a zero or a repeated size.
+pub fn check_basis(basis: &[usize]) -> Result<()> {
+    if basis.contains(&0) {
+        bail!("basis 0: every basis size must be at least 1");
+    }
+    for (i, b) in basis.iter().enumerate() {
+        if basis[..i].contains(b) {
+            bail!("basis {b} is listed twice");
+        }
+    }
+    Ok(())
+}
+
+fn check_size(spec: &SweepSpec) -> Result<()> {
+    let n = spec.params.iter().map(|(_, v)| v.len()).product::<usize>() * spec.basis.len().max(1);
+    if n > MAX_POINTS {
+        bail!("the sweep has {n} points, more than {MAX_POINTS}");
+    }
+    Ok(())
+}
+
+/// A number, also as a fraction `p/q`.
+fn parse_number(text: &str) -> Result<f64> {
+    let t = text.trim();
+    let value = match t.split_once('/') {
+        Some((p, q)) => {
+            let p: f64 = p.trim().parse().map_err(|_| anyhow!("{p:?} is not a number"))?;
+            let q: f64 = q.trim().parse().map_err(|_| anyhow!("{q:?} is not a number"))?;
+            p / q
+        }
+        None => t.parse().map_err(|_| anyhow!("{t:?} is not a number"))?,
+    };
+    if !value.is_finite() {
+        bail!("{t:?} is not a finite number");
+    }
+    Ok(value)
+}
+
+/// `A:B:N`: N evenly spaced values from A to B inclusive, rounded to 12
+/// decimals so that labels read like the numbers meant.
+fn parse_range(text: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text.split(':').collect();
+    if parts.len() != 3 {
+        bail!("range {text:?}: expected A:B:N, e.g. -0.9:0.95:38");
+    }
+    let a = parse_number(parts[0])?;
+    let b = parse_number(parts[1])?;
+    let n: usize =
+        parts[2].trim().parse().map_err(|_| anyhow!("range {text:?}: N = {:?} is not a count", parts[2]))?;
+    if n < 2 {
+        bail!("range {text:?}: N must be at least 2");
+    }
+    if n > MAX_POINTS {
+        bail!("range {text:?}: N = {n} is more than {MAX_POINTS} points");
+    }
+    if a >= b {
+        bail!("range {text:?}: the start must be below the end");
+    }
+    Ok((0..n)
+        .map(|i| {
+            let v = a + (b - a) * i as f64 / (n - 1) as f64;
+            let rounded: f64 = format!("{v:.12}").parse().unwrap_or(v);
+            if rounded == 0.0 { 0.0 } else { rounded }
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_are_inclusive_and_round() {
+        let v = parse_range("-0.9:0.95:38").unwrap();
+        assert_eq!(v.len(), 38);
+        assert_eq!(v[0], -0.9);
+        assert_eq!(v[37], 0.95);
+        assert_eq!(v[18], 0.0); // -0.9 + 18 × 0.05, rounded
+        assert!(v.iter().all(|x| format!("{x}").len() <= 6), "{v:?}");
+    }
+
+    #[test]
+    fn points_are_the_product_of_values_and_basis() {
+        let spec = SweepSpec {
+            title: "t".into(),
+            base: PathBuf::from("x"),
+            params: vec![("w".into(), vec![0.2, 0.3])],
+            basis: vec![1, 2],
+            seeds: None,
+        };
+        let labels: Vec<String> = spec.points(1, 3).iter().map(|p| p.label()).collect();
+        assert_eq!(labels, ["w0.2_N1", "w0.2_N2", "w0.3_N1", "w0.3_N2"]);
+        assert!(spec.points(1, 3).iter().all(|p| p.seeds == 3));
+    }
+
+    #[test]
+    fn bad_values_are_named() {
+        let e = from_command_line(Path::new("Cargo.toml"), &["q=1".into()], &[], None).unwrap_err();
+        assert!(e.to_string().contains("unknown parameter `q`"), "{e}");
+        let e = from_command_line(Path::new("Cargo.toml"), &["w=0.2,0.2".into()], &[], None).unwrap_err();
+        assert!(e.to_string().contains("listed twice"), "{e}");
+        let e = from_command_line(Path::new("Cargo.toml"), &["w=0.3:0.2:3".into()], &[], None).unwrap_err();
+        assert!(e.to_string().contains("start must be below"), "{e}");
+        let e = from_command_line(Path::new("Cargo.toml"), &["w=0.2".into()], &[0], None).unwrap_err();
+        assert!(e.to_string().contains("at least 1"), "{e}");
+    }
+}
