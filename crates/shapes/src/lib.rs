@@ -19,6 +19,7 @@ mod error;
 pub mod families;
 mod intersect;
 mod overlap;
+mod placed;
 mod shape;
 
 pub use convex::ConvexPolygon;

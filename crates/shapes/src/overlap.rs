@@ -16,10 +16,10 @@
 //!    still contain the other, which a point-in-shape test settles.
 
 use crate::convex::{Motion, rect_rect_overlap, rect_star_overlap, sat_overlap};
-use crate::edge::{Arc, Edge, Vec2, cross};
+use crate::edge::{Vec2, cross};
 use crate::intersect::edge_distance;
+use crate::placed::Placed;
 use crate::shape::{Collider, Shape};
-use smallvec::SmallVec;
 
 /// Touching tolerance, relative to the larger circumradius of the pair.
 ///
@@ -152,23 +152,24 @@ enum Crossing {
 }
 
 fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
-    // Centres of b's edge bounding circles in a's frame; an edge itself is
-    // only moved into a's frame when its circle meets one of a's.
-    let centres: SmallVec<[Vec2; 24]> = b.all_edges.iter().map(|(_, c, _)| m.apply(*c)).collect();
     let mut near_end = false;
-    // Cheap reject of a's edges against b's bounding circle.
-    let rb = b.circumradius() + tol;
-    for (ea, ca, ra) in &a.all_edges {
-        let reach = rb + ra;
-        if (ca - m.t).norm_squared() >= reach * reach {
+    // Each edge of b whose bounding circle reaches a's is moved into a's
+    // frame once and tested against the edges of a whose circles it meets.
+    let ra = a.circumradius() + tol;
+    for eb in &b.placed {
+        let cb = eb.moved_bound_center(m);
+        let reach = ra + eb.bound_radius;
+        if cb.norm_squared() >= reach * reach {
             continue;
         }
-        for ((eb, _, rb_e), cb) in b.all_edges.iter().zip(&centres) {
-            let r = ra + rb_e + tol;
-            if (ca - cb).norm_squared() >= r * r {
+        let eb = eb.moved(m, cb);
+        let rb = eb.bound_radius + tol;
+        for ea in &a.placed {
+            let r = ea.bound_radius + rb;
+            if (ea.bound_center - cb).norm_squared() >= r * r || ea.boxes_apart(&eb, tol) {
                 continue;
             }
-            match crossing(ea, &eb.transformed(m.c, m.s, m.t), tol) {
+            match crossing(ea, &eb, tol) {
                 Crossing::Proper => return true,
                 Crossing::NearEnd => near_end = true,
                 Crossing::None => {}
@@ -219,11 +220,12 @@ fn containment(a: &Shape, b: &Shape, m: &Motion) -> bool {
 }
 
 #[inline]
-fn crossing(e1: &Edge, e2: &Edge, tol: f64) -> Crossing {
-    match (e1, e2) {
-        (Edge::Arc(a), Edge::Arc(b)) => arc_arc(a, b, tol),
-        (Edge::Arc(a), other) | (other, Edge::Arc(a)) => segment_arc(other.from(), other.to(), a, tol),
-        _ => segment_segment(e1.from(), e1.to(), e2.from(), e2.to(), tol),
+fn crossing(e1: &Placed, e2: &Placed, tol: f64) -> Crossing {
+    match (e1.arc, e2.arc) {
+        (true, true) => arc_arc(e1, e2, tol),
+        (true, false) => segment_arc(e2.from, e2.to, e1, tol),
+        (false, true) => segment_arc(e1.from, e1.to, e2, tol),
+        (false, false) => segment_segment(e1.from, e1.to, e2.from, e2.to, tol),
     }
 }
 
@@ -266,11 +268,10 @@ fn segment_segment(p1: Vec2, p2: Vec2, q1: Vec2, q2: Vec2, tol: f64) -> Crossing
     Crossing::NearEnd
 }
 
-/// Whether a point on the arc's circle (direction `v` from the centre, point
-/// `x`) is on the arc: `Some(true)` well inside, `Some(false)` within `tol` of
-/// an end, `None` off the arc.
+/// Whether a point `x` on the arc's circle is on the arc: `Some(true)` well
+/// inside, `Some(false)` within `tol` of an end, `None` off the arc.
 #[inline]
-fn on_arc(a: &Arc, x: Vec2, tol: f64) -> Option<bool> {
+fn on_arc(a: &Placed, x: Vec2, tol: f64) -> Option<bool> {
     let near = (x - a.from).norm_squared() <= tol * tol || (x - a.to).norm_squared() <= tol * tol;
     if near {
         Some(false)
@@ -282,7 +283,7 @@ fn on_arc(a: &Arc, x: Vec2, tol: f64) -> Option<bool> {
 }
 
 #[inline]
-fn segment_arc(p1: Vec2, p2: Vec2, a: &Arc, tol: f64) -> Crossing {
+fn segment_arc(p1: Vec2, p2: Vec2, a: &Placed, tol: f64) -> Crossing {
     let d = p2 - p1;
     let len = d.norm();
     let u = d / len;
@@ -311,7 +312,7 @@ fn segment_arc(p1: Vec2, p2: Vec2, a: &Arc, tol: f64) -> Crossing {
 }
 
 #[inline]
-fn arc_arc(a: &Arc, b: &Arc, tol: f64) -> Crossing {
+fn arc_arc(a: &Placed, b: &Placed, tol: f64) -> Crossing {
     let dc = b.center - a.center;
     let d2 = dc.norm_squared();
     let (ra, rb) = (a.radius, b.radius);
@@ -347,11 +348,10 @@ fn arc_arc(a: &Arc, b: &Arc, tol: f64) -> Crossing {
 }
 
 /// Whether two arcs of one circle have a common stretch.
-fn arcs_share_stretch(a: &Arc, b: &Arc) -> bool {
-    let mid_b = b.midpoint() - a.center;
-    let mid_a = a.midpoint() - b.center;
-    a.contains_direction(mid_b)
-        || b.contains_direction(mid_a)
+#[cold]
+fn arcs_share_stretch(a: &Placed, b: &Placed) -> bool {
+    a.contains_direction(b.mid - a.center)
+        || b.contains_direction(a.mid - b.center)
         || a.contains_direction(b.from - a.center)
         || a.contains_direction(b.to - a.center)
 }

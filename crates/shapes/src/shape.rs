@@ -5,6 +5,7 @@ use crate::convex::{ConvexPolygon, RectStar};
 use crate::edge::{Arc, Edge, Segment, Vec2, cross};
 use crate::error::ShapeError;
 use crate::intersect::{edge_distance, edge_intersections};
+use crate::placed::Placed;
 use std::f64::consts::PI;
 
 /// Relative tolerance for closure and on-circle checks when a boundary is
@@ -54,6 +55,8 @@ pub struct Shape {
     pub(crate) collider: Collider,
     /// Boundary edges followed by spikes, with a bounding circle each.
     pub(crate) all_edges: Vec<(Edge, Vec2, f64)>,
+    /// The same edges in the form the crossing tests read.
+    pub(crate) placed: Vec<Placed>,
     pub(crate) pieces: Vec<MonotonePiece>,
     pub(crate) deep_point: Vec2,
     /// The convex pieces as rectangles about one centre, when they are.
@@ -146,6 +149,7 @@ impl Shape {
             centrally_symmetric: false,
             collider: Collider::General,
             all_edges: Vec::new(),
+            placed: Vec::new(),
             pieces: Vec::new(),
             deep_point: Vec2::zeros(),
             rect_star: None,
@@ -164,6 +168,7 @@ impl Shape {
                 (e, c, r)
             })
             .collect();
+        shape.placed = shape.all_edges.iter().map(|(e, _, _)| Placed::new(e)).collect();
         shape.circumradius =
             shape.all_edges.iter().map(|(e, _, _)| e.max_distance_from_origin()).fold(0.0, f64::max);
         shape.inradius =
