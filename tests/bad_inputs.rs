@@ -1,6 +1,6 @@
 //! Every file in `tests/inputs/bad/` must be refused with a non-zero exit,
-//! no panic, and one message naming the file and the problem. Shape and run
-//! files state the message they must produce on their first line
+//! no panic, and one message naming the file and the problem. Shape, run and
+//! sweep files state the message they must produce on their first line
 //! (`# expect: ...`).
 
 use crate::util::{densest, root};
@@ -24,6 +24,8 @@ fn bad_files_give_named_errors() {
             let want = expected(&text).to_string();
             if name.ends_with(".run.toml") {
                 (vec!["run", &rel, "--seeds", "1", "--out", "target/bad-run-out"], want)
+            } else if name.ends_with(".sweep.toml") {
+                (vec!["sweep", &rel, "--out", "target/bad-sweep-out"], want)
             } else {
                 (vec!["shape", &rel], want)
             }

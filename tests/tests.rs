@@ -5,4 +5,5 @@ mod billiards;
 mod lattice;
 mod run;
 mod shapes_cli;
+mod sweep;
 mod util;

@@ -190,6 +190,16 @@ fn summary(r: &PointResult) -> String {
 /// Writes (or checks) the sweep directory: inputs, workflow, one directory
 /// per point with its value file. Returns the point directories in order.
 fn prepare(spec: &SweepSpec, dir: &Path) -> Result<Vec<PathBuf>> {
+    let base_is_shape = is_shape_file(&spec.base)?;
+    let plan_of = |sets: &[(String, f64)]| {
+        if base_is_shape { plan_for_shape(&spec.base, sets) } else { load_run(&spec.base, sets) }
+    };
+    let plan = plan_of(&[])?;
+    let points = spec.points(plan.basis, plan.seeds);
+    // Every point must build before anything is written or run.
+    for point in &points {
+        plan_of(&point.sets()).map_err(|e| anyhow!("{}: point {}: {e:#}", spec.name, point.label()))?;
+    }
     let inputs = dir.join(INPUTS);
     let copies = input_copies(&spec.base)?;
     for (file, text) in &copies {
@@ -205,7 +215,6 @@ fn prepare(spec: &SweepSpec, dir: &Path) -> Result<Vec<PathBuf>> {
             Err(_) => write_atomic(&path, text.as_bytes())?,
         }
     }
-    let plan = base_plan(&inputs, &[])?;
     let info = SweepInfo {
         title: spec.title.clone(),
         params: spec.params.iter().map(|(k, _)| k.clone()).collect(),
@@ -214,9 +223,7 @@ fn prepare(spec: &SweepSpec, dir: &Path) -> Result<Vec<PathBuf>> {
     write_atomic(&dir.join("sweep.json"), serde_json::to_string_pretty(&info)?.as_bytes())?;
     write_atomic(&dir.join("workflow.toml"), workflow()?.as_bytes())?;
     let mut dirs = Vec::new();
-    for point in spec.points(plan.basis, plan.seeds) {
-        // Fail before any run if a point cannot be built.
-        base_plan(&inputs, &point.sets())?;
+    for point in points {
         let pdir = dir.join(WORKSPACE).join(point.label());
         let value_path = pdir.join(VALUE);
         let text = serde_json::to_string_pretty(&point)? + "\n";

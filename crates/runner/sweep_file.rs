@@ -30,6 +30,9 @@ const MAX_POINTS: usize = 10_000;
 /// A resolved sweep: the base file and the values it covers.
 #[derive(Debug, Clone)]
 pub struct SweepSpec {
+    /// Where the sweep was given (the sweep file, or the base file for
+    /// `--param`), for error messages.
+    pub name: String,
     /// Title for the plot and tables.
     pub title: String,
     /// The base run file or shape file.
@@ -153,7 +156,7 @@ pub fn load_sweep(path: &Path) -> Result<SweepSpec> {
         s => s.as_ref().map(|s| *s.get_ref()),
     };
     let title = file.title.clone().unwrap_or_else(|| stem(path));
-    let spec = SweepSpec { title, base, params, basis, seeds };
+    let spec = SweepSpec { name: name.clone(), title, base, params, basis, seeds };
     check_size(&spec).map_err(|e| anyhow!("{name}: {e}"))?;
     Ok(spec)
 }
@@ -198,6 +201,7 @@ pub fn from_command_line(
         bail!("--seeds 0: must be at least 1");
     }
     let spec = SweepSpec {
+        name: base.display().to_string(),
         title: stem(base),
         base: base.to_path_buf(),
         params: parsed,
@@ -345,6 +349,7 @@ mod tests {
     #[test]
     fn points_are_the_product_of_values_and_basis() {
         let spec = SweepSpec {
+            name: "test".into(),
             title: "t".into(),
             base: PathBuf::from("x"),
             params: vec![("w".into(), vec![0.2, 0.3])],

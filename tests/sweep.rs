@@ -1,0 +1,134 @@
+//! `densest sweep`: resuming after `kill -9`, the row workspace and its
+//! collection, refusing to mix two sweeps in one directory.
+
+use crate::util::{densest, root};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant, SystemTime};
+
+const SWEEP: &str = "runs/sweep_ci_fat_cross.toml";
+const POINTS: [&str; 4] = ["w0.2_N1", "w0.3_N1", "w0.4_N1", "w0.5_N1"];
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = root().join("target/test-sweeps").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn finished(dir: &Path) -> usize {
+    POINTS.iter().filter(|p| dir.join("workspace").join(p).join("result.json").exists()).count()
+}
+
+fn modified(path: &Path) -> SystemTime {
+    std::fs::metadata(path).and_then(|m| m.modified()).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The CSV without its last column (wall seconds differ between runs).
+fn csv_without_seconds(path: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines()
+        .map(|l| {
+            let (rest, last) = l.rsplit_once(',').expect("a CSV row");
+            assert!(last == "seconds" || last.parse::<f64>().is_ok(), "last column {last:?}");
+            rest.to_string()
+        })
+        .collect()
+}
+
+#[test]
+fn a_sweep_killed_after_its_first_point_resumes_without_redoing_it() {
+    let dir = fresh_dir("killed");
+    let out = dir.to_str().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_densest"))
+        .args(["sweep", SWEEP, "--out", out])
+        .current_dir(root())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start densest sweep");
+    let t0 = Instant::now();
+    while finished(&dir) == 0 {
+        assert!(t0.elapsed() < Duration::from_secs(300), "no point finished in 300 s");
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended before its first point was seen");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().expect("SIGKILL"); // Child::kill sends SIGKILL on Unix.
+    child.wait().unwrap();
+    let done_at_kill = finished(&dir);
+    assert!(done_at_kill < POINTS.len(), "all points finished before the kill: the test proves nothing");
+    let first = dir.join("workspace").join(POINTS[0]);
+    let kept: Vec<(PathBuf, SystemTime, Vec<u8>)> = ["best.json", "result.json"]
+        .iter()
+        .map(|f| {
+            let p = first.join(f);
+            (p.clone(), modified(&p), std::fs::read(&p).unwrap())
+        })
+        .collect();
+
+    let rerun = densest(&["sweep", SWEEP, "--out", out]);
+    let stdout = String::from_utf8_lossy(&rerun.stdout);
+    assert!(rerun.status.success(), "rerun failed: {}", String::from_utf8_lossy(&rerun.stderr));
+    assert!(stdout.contains(&format!("{}: finished earlier, skipped", POINTS[0])), "{stdout}");
+    for (p, when, bytes) in kept {
+        assert_eq!(modified(&p), when, "{} was rewritten", p.display());
+        assert_eq!(std::fs::read(&p).unwrap(), bytes, "{} changed", p.display());
+    }
+    let rows = csv_without_seconds(&dir.join("sweep.csv"));
+    assert_eq!(rows.len(), 1 + POINTS.len(), "{rows:?}");
+    assert!(rows[0].starts_with("w,basis,seeds,phi,"), "{}", rows[0]);
+    for f in ["sweep.svg", "sweep.png", "contact_sheet.svg", "contact_sheet.png"] {
+        assert!(dir.join(f).exists(), "{f} missing");
+    }
+    // Every point's packing passes an independent re-check.
+    for p in POINTS {
+        let best = dir.join("workspace").join(p).join("best.json");
+        let v = densest(&["verify", best.to_str().unwrap()]);
+        assert!(v.status.success(), "{p}: {}", String::from_utf8_lossy(&v.stdout));
+    }
+}
+
+#[test]
+fn a_row_workspace_run_point_by_point_collects_to_the_local_result() {
+    let local = fresh_dir("local");
+    let ws = fresh_dir("workspace");
+    let run = densest(&["sweep", SWEEP, "--out", local.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let made = densest(&["sweep", SWEEP, "--workspace", ws.to_str().unwrap()]);
+    assert!(made.status.success(), "{}", String::from_utf8_lossy(&made.stderr));
+    let workflow = std::fs::read_to_string(ws.join("workflow.toml")).unwrap();
+    assert!(workflow.contains("sweep --point {workspace_path}/{directory}"), "{workflow}");
+    assert!(workflow.contains(r#"products = ["best.json", "result.json"]"#), "{workflow}");
+    assert_eq!(finished(&ws), 0, "--workspace must not run anything");
+    // What row's action does for each directory, from the project root.
+    for p in POINTS {
+        let value = std::fs::read_to_string(ws.join("workspace").join(p).join("value.json")).unwrap();
+        assert!(value.contains("\"seeds\": 2"), "{value}");
+        let out = Command::new(env!("CARGO_BIN_EXE_densest"))
+            .args(["sweep", "--point", &format!("workspace/{p}")])
+            .current_dir(&ws)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{p}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let collected = densest(&["sweep", "--collect", ws.to_str().unwrap()]);
+    assert!(collected.status.success(), "{}", String::from_utf8_lossy(&collected.stderr));
+    assert_eq!(csv_without_seconds(&ws.join("sweep.csv")), csv_without_seconds(&local.join("sweep.csv")));
+}
+
+#[test]
+fn a_directory_holding_another_sweep_is_refused() {
+    let dir = fresh_dir("mixed");
+    let out = dir.to_str().unwrap();
+    let first =
+        densest(&["sweep", "shapes/fat_cross.toml", "--param", "w=0.3", "--seeds", "1", "--out", out]);
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    let other = densest(&["sweep", "shapes/moon.toml", "--param", "k=0.5", "--seeds", "1", "--out", out]);
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert_eq!(other.status.code(), Some(2), "{err}");
+    assert!(err.contains("holds a different sweep"), "{err}");
+    let more_seeds =
+        densest(&["sweep", "shapes/fat_cross.toml", "--param", "w=0.3", "--seeds", "2", "--out", out]);
+    let err = String::from_utf8_lossy(&more_seeds.stderr);
+    assert_eq!(more_seeds.status.code(), Some(2), "{err}");
+    assert!(err.contains("w0.3_N1/value.json: this point was set up with other values"), "{err}");
+}
