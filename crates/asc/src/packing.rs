@@ -1,8 +1,16 @@
 //! The periodic packing state: a lattice cell, fractional positions and
 //! angles, with the basis kept Lagrange–Gauss reduced.
 
-use densest_shapes::{Pose, Shape, Vec2, overlaps};
+use densest_shapes::{CONTACT_TOLERANCE, Pose, Shape, Vec2, overlaps_within};
 use nalgebra::Matrix2;
+
+/// Touching tolerance of the search's own checks, relative to the
+/// circumradius: half of [`CONTACT_TOLERANCE`]. The search drives contacts to
+/// the very edge of the tolerance it checks with; a later re-check of the
+/// same packing from freshly computed positions (another basis, a wrapped
+/// angle: about 1e-16 of rounding) must not tip any of them over the edge
+/// that [`Neighbourhood::any_overlap`] and `densest verify` test.
+pub const SEARCH_TOLERANCE: f64 = 0.5 * CONTACT_TOLERANCE;
 
 /// A periodic packing of `N` copies of one shape: particle `i` sits at
 /// Cartesian position `lattice · frac[i]` with angle `angle[i]`, and every
@@ -203,24 +211,34 @@ impl Neighbourhood {
     }
 
     /// Whether particle `i`, placed at `(p, c, s)` instead of its cached
-    /// pose, overlaps any particle or periodic image (its own included).
+    /// pose, overlaps any particle or periodic image (its own included), at
+    /// the search's [`SEARCH_TOLERANCE`].
     #[inline]
     pub fn particle_overlaps(&self, shape: &Shape, i: usize, p: Vec2, c: f64, s: f64) -> bool {
         let moved = (p, c, s);
         (0..self.positions.len()).any(|j| {
             let other = if j == i { moved } else { self.body(j) };
-            self.any_image(moved, other, j == i, false, |pose| overlaps(shape, shape, &pose))
+            self.any_image(moved, other, j == i, false, |pose| {
+                overlaps_within(shape, shape, &pose, SEARCH_TOLERANCE)
+            })
         })
     }
 
     /// Whether any pair of particles (or any particle and an image of
-    /// itself) overlaps.
+    /// itself) overlaps, with the touching tolerance [`CONTACT_TOLERANCE`].
     pub fn any_overlap(&self, shape: &Shape) -> bool {
+        self.any_overlap_within(shape, CONTACT_TOLERANCE)
+    }
+
+    /// [`Neighbourhood::any_overlap`] with another touching tolerance
+    /// (relative to the circumradius); the search checks with
+    /// [`SEARCH_TOLERANCE`].
+    pub fn any_overlap_within(&self, shape: &Shape, tolerance: f64) -> bool {
         let n = self.positions.len();
         (0..n).any(|i| {
             (i..n).any(|j| {
                 self.any_image(self.body(i), self.body(j), i == j, false, |pose| {
-                    overlaps(shape, shape, &pose)
+                    overlaps_within(shape, shape, &pose, tolerance)
                 })
             })
         })

@@ -27,7 +27,7 @@
 //! meets its own periodic images too, so a single particle (a lattice
 //! packing) is polished like any other.
 
-use crate::packing::{Neighbourhood, Packing};
+use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE};
 use densest_shapes::{Arc, Edge, Shape, Vec2};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
 use nalgebra::Matrix2;
@@ -490,7 +490,7 @@ pub fn polish(
         }
         let trial = step(&current, &layout, &z, rho, radius);
         let smaller = trial.cell_area() < current.cell_area();
-        if smaller && !Neighbourhood::new(&trial, radius).any_overlap(shape) {
+        if smaller && !Neighbourhood::new(&trial, radius).any_overlap_within(shape, SEARCH_TOLERANCE) {
             current = trial;
             out.accepted += 1;
             out.packing = current.clone();

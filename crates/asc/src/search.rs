@@ -4,7 +4,7 @@
 //! pass from the best packing found.
 
 use crate::moves::{MoveSizes, StrainStep};
-use crate::packing::{Neighbourhood, Packing};
+use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE};
 use crate::polish::{Polish, polish};
 use crate::start::random_start;
 use densest_shapes::{Shape, Vec2};
@@ -220,7 +220,7 @@ pub fn search_from_random<R: Rng>(
         if let Some(b) = &best {
             state.best_phi_all = b.best_phi_all;
         }
-        let stopped = state.run_stage(&quench, Phase::Quench, rng, observer);
+        let stopped = state.run_stage(&quench, Phase::Quench, schedule.polish.as_ref(), rng, observer);
         cycles = state.cycles;
         trial_moves = state.trial_moves;
         let better = best.as_ref().is_none_or(|b| state.best_phi > b.best_phi);
@@ -250,12 +250,12 @@ fn finish<R: Rng>(
     observer: &mut impl Observer,
 ) -> Outcome {
     let shape = state.shape;
-    let mut stopped = state.run_stage(&schedule.main, Phase::Main, rng, observer);
+    let mut stopped = state.run_stage(&schedule.main, Phase::Main, schedule.polish.as_ref(), rng, observer);
     if let Some(ft) = schedule.fine_tune.as_ref().filter(|_| !stopped && shape.is_convex()) {
         let mut from = state.best.clone();
         from.lattice *= 1.0 + ft.expansion;
         state.restart_from(from);
-        stopped = state.run_stage(&ft.stage, Phase::FineTune, rng, observer);
+        stopped = state.run_stage(&ft.stage, Phase::FineTune, schedule.polish.as_ref(), rng, observer);
     }
     if let Some(p) = schedule.polish.as_ref().filter(|_| !stopped) {
         stopped = state.polish_best(p, observer);
@@ -344,11 +344,15 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// Runs one stage; returns whether the observer asked to stop.
+    /// Runs one stage; returns whether the observer asked to stop. With
+    /// `polish`, the best packing is polished whenever the stage stalls
+    /// (before a re-expansion or the end), so that later search starts from
+    /// the jammed optimum of its basin.
     fn run_stage<R: Rng>(
         &mut self,
         stage: &Stage,
         phase: Phase,
+        polish: Option<&Polish>,
         rng: &mut R,
         observer: &mut impl Observer,
     ) -> bool {
@@ -383,6 +387,11 @@ impl<'a> Search<'a> {
             if w > 0 && history.len() > w {
                 let then = history[history.len() - 1 - w];
                 if self.best_phi - then <= stage.convergence_tol * self.best_phi {
+                    if let Some(p) = polish
+                        && self.polish_best(p, observer)
+                    {
+                        return true;
+                    }
                     if expansion < stage.min_reexpansion || expansion <= 0.0 {
                         break;
                     }
@@ -406,7 +415,7 @@ impl<'a> Search<'a> {
             let mut from = self.best.clone();
             from.lattice *= 1.0 + e;
             let near = Neighbourhood::new(&from, self.radius);
-            if self.shape.is_convex() || !near.any_overlap(self.shape) {
+            if self.shape.is_convex() || !near.any_overlap_within(self.shape, SEARCH_TOLERANCE) {
                 self.packing = from;
                 self.near = near;
                 return;
@@ -462,7 +471,7 @@ impl<'a> Search<'a> {
             let mut moved = self.packing.clone();
             moved.lattice = deformed;
             trial.set_positions(&moved);
-            if !trial.any_overlap(self.shape) {
+            if !trial.any_overlap_within(self.shape, SEARCH_TOLERANCE) {
                 if moved.reduce() {
                     trial.set_lattice(moved.lattice, self.radius);
                     trial.set_positions(&moved);
