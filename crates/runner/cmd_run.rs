@@ -49,6 +49,9 @@ pub struct RunArgs {
     /// Skip the fine-tuning stage.
     #[arg(long)]
     no_fine_tune: bool,
+    /// Skip the polishing stage (sequential linear programming).
+    #[arg(long)]
+    no_polish: bool,
 }
 
 /// One seed's result.
@@ -220,6 +223,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let mut plan = plan(&args.file, &args.sets, args.basis, args.seeds)?;
     if args.no_fine_tune {
         plan.schedule.fine_tune = None;
+    }
+    if args.no_polish {
+        plan.schedule.polish = None;
     }
     let start = load_start(&plan)?;
     let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&plan.name));

@@ -74,6 +74,8 @@ pub struct RunFile {
     fine_tune: FineTuneSpec,
     /// Given initial packing.
     start: Option<StartSpec>,
+    /// `false` skips the polishing stage (sequential LP) for experiments.
+    polish: Option<bool>,
 }
 
 /// Everything `densest run` needs, resolved.
@@ -218,6 +220,9 @@ pub fn load_run(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
         }
         apply_stage(&mut f.stage, &ft.stage, &name, "fine_tune")?;
         schedule.fine_tune = Some(f);
+    }
+    if run.polish == Some(false) {
+        schedule.polish = None;
     }
     if let Some(q) = run.quenches {
         if q == 0 {
