@@ -30,7 +30,9 @@ fn run_writes_a_packing_that_verifies_and_a_picture() {
     let phi = v["best"]["phi"].as_f64().unwrap();
     // Octagon lattice optimum 4(3 − √2)/7; the paper's own run reached 0.906144.
     let optimum = 4.0 * (3.0 - 2f64.sqrt()) / 7.0;
-    assert!(phi <= optimum + 1e-12 && phi >= 0.906144, "phi = {phi}");
+    // With the polishing stage: the optimum to every printed digit (contacts
+    // are accepted up to the touching tolerance, so a hair above is possible).
+    assert!((phi - optimum).abs() < 2e-12, "phi = {phi}, optimum {optimum}");
     assert_eq!(v["runs"].as_array().unwrap().len(), 2);
     assert!(v["reference"]["phi"].as_f64().is_some());
     for f in ["best.json", "best.svg", "best.png"] {
@@ -41,6 +43,23 @@ fn run_writes_a_packing_that_verifies_and_a_picture() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["ok"], true);
     assert_eq!(v["overlapping_pairs"], 0);
+}
+
+#[test]
+fn polishing_reaches_the_pentagon_double_lattice_and_can_be_turned_off() {
+    let phi = |extra: &[&str]| {
+        let mut args = vec!["run", "runs/pentagon_N2.toml", "--seeds", "1", "--json"];
+        args.extend_from_slice(extra);
+        let out = densest(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["best"]["phi"].as_f64().unwrap()
+    };
+    let optimum = (5.0 - 5f64.sqrt()) / 3.0;
+    let polished = phi(&["--out", "target/test-out/pent-polish"]);
+    assert!((polished - optimum).abs() < 2e-12, "phi = {polished}, optimum {optimum}");
+    let plain = phi(&["--out", "target/test-out/pent-plain", "--no-polish"]);
+    assert!(plain < optimum - 1e-9, "without polishing the search alone stops short: {plain}");
 }
 
 #[test]
