@@ -106,6 +106,24 @@ fn main() {
             };
             println!("{hits}");
         }
+        Some("time") => {
+            // The fastest of many passes over one set, in ns per call: on a
+            // shared machine the minimum is the least disturbed estimate.
+            let dir = Path::new(&args[1]);
+            let pair: usize = args[2].parse().unwrap();
+            let passes: usize = args.get(4).map_or(300, |s| s.parse().unwrap());
+            let raw = read(dir, pair, &args[3]);
+            let shapes = shapes();
+            let (i, j) = pairs()[pair];
+            let poses: Vec<Pose> = raw.iter().map(|&(x, y, t)| Pose::new(x, y, t)).collect();
+            let mut best = f64::INFINITY;
+            for _ in 0..passes {
+                let start = std::time::Instant::now();
+                black_box(run_batch_densest(&shapes[i].1, &shapes[j].1, &poses));
+                best = best.min(start.elapsed().as_secs_f64() * 1e9 / poses.len() as f64);
+            }
+            println!("{best:.1}");
+        }
         Some("decide") => {
             // Every decision of `overlaps` on every stored pose, one line
             // per set: for checking that a change keeps them all.

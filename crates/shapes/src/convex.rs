@@ -36,9 +36,9 @@ pub struct ConvexPolygon {
     support_floor: f64,
     /// Smallest support offset.
     lowest_offset: f64,
-    /// For each of `fan.len()` equal steps of the pseudo-angle of a
-    /// direction, the normal closest to the middle of the step: where the
-    /// search for the normal closest to a direction starts.
+    /// For `fan.len()` equally spaced pseudo-angles of directions, the
+    /// normal closest to each: where the search for the normal closest to a
+    /// direction starts.
     fan: Vec<u32>,
     /// The same polygon as a rectangle, when it is one.
     pub(crate) rect: Option<Rect>,
@@ -67,10 +67,10 @@ impl ConvexPolygon {
         // size; the floor stays well below that.
         let support_floor = if lowest > 0.0 { lowest - 1e-12 * size } else { f64::NEG_INFINITY };
         let rect = as_rect(&vertices);
-        let steps = (8 * n).next_power_of_two();
+        let steps = (32 * n).next_power_of_two();
         let fan = (0..steps)
             .map(|k| {
-                let d = pseudo_angle_direction(4.0 * (k as f64 + 0.5) / steps as f64);
+                let d = pseudo_angle_direction(4.0 * k as f64 / steps as f64);
                 (0..n).max_by(|&i, &j| normals[i].dot(&d).total_cmp(&normals[j].dot(&d))).unwrap_or(0) as u32
             })
             .collect();
@@ -94,11 +94,15 @@ impl ConvexPolygon {
 
     /// Index of a normal with the largest dot product with `d`: from the
     /// fan's guess, uphill (`n_i·d` is unimodal around a convex polygon).
+    /// Returns the index, its dot product, and those of the next and the
+    /// previous normal.
     #[inline(always)]
-    fn closest_normal(&self, d: Vec2) -> (usize, f64) {
+    fn closest_normal(&self, d: Vec2) -> (usize, f64, f64, f64) {
         let n = self.normals.len();
         let steps = self.fan.len();
-        let k = ((pseudo_angle(d) * (steps as f64 * 0.25)) as usize).min(steps - 1);
+        // The nearest step, by adding 2^52 (which rounds to an integer in
+        // the low bits); a pseudo-angle close to 4 wraps to 0.
+        let k = ((pseudo_angle(d) * (steps as f64 * 0.25) + ROUNDER).to_bits() as usize) & (steps - 1);
         let mut i = self.fan[k] as usize;
         let dot = |i: usize| self.normals[i].dot(&d);
         let mut best = dot(i);
@@ -111,12 +115,17 @@ impl ConvexPolygon {
             } else if dh > best {
                 (i, best) = (h, dh);
             } else {
-                break;
+                return (i, best, dj, dh);
             }
         }
-        (i, best)
+        let (j, h) = ((i + 1) % n, (i + n - 1) % n);
+        (i, best, dot(j), dot(h))
     }
 }
+
+/// 2^52: added to a non-negative number below 2^51, it leaves the nearest
+/// integer in the low bits of the sum.
+const ROUNDER: f64 = 4_503_599_627_370_496.0;
 
 /// A monotone stand-in for the polar angle of `d`, in `[0, 4)`: quarter
 /// turns counted by the integer part, `y/(|x| + |y|)` within them.
@@ -290,38 +299,35 @@ fn separated_on_own_axes(p: &ConvexPolygon, q: &ConvexPolygon, c: f64, s: f64, t
         }
         lowest + g >= -tol
     };
-    let (top, nt) = p.closest_normal(t);
+    let (top, nt, nt_next, nt_prev) = p.closest_normal(t);
     if nt < reach {
         return false;
     }
     if separates(top, nt) {
         return true;
     }
-    // The run of normals with n·t ≥ reach, forward then backward from `top`.
+    // The run of normals with n·t ≥ reach, forward then backward from `top`
+    // (the first step each way reuses the dot products of the search).
     let mut seen = 1;
-    let mut i = top;
-    while seen < n {
+    let (mut i, mut nt) = (top, nt_next);
+    while seen < n && nt >= reach {
         i = if i + 1 == n { 0 } else { i + 1 };
-        let nt = p.normals[i].dot(&t);
-        if nt < reach {
-            break;
-        }
         if separates(i, nt) {
             return true;
         }
         seen += 1;
+        let j = if i + 1 == n { 0 } else { i + 1 };
+        nt = p.normals[j].dot(&t);
     }
-    let mut i = top;
-    while seen < n {
+    let (mut i, mut nt) = (top, nt_prev);
+    while seen < n && nt >= reach {
         i = if i == 0 { n - 1 } else { i - 1 };
-        let nt = p.normals[i].dot(&t);
-        if nt < reach {
-            break;
-        }
         if separates(i, nt) {
             return true;
         }
         seen += 1;
+        let h = if i == 0 { n - 1 } else { i - 1 };
+        nt = p.normals[h].dot(&t);
     }
     false
 }
@@ -408,6 +414,9 @@ mod tests {
                 let d = Vec2::new(a.cos(), a.sin()) * (0.5 + k as f64 / 997.0);
                 let best = poly.normals.iter().map(|m| m.dot(&d)).fold(f64::NEG_INFINITY, f64::max);
                 assert_eq!(poly.closest_normal(d).1, best, "n = {n}, k = {k}");
+                let (i, _, next, prev) = poly.closest_normal(d);
+                assert_eq!(next, poly.normals[(i + 1) % n].dot(&d));
+                assert_eq!(prev, poly.normals[(i + n - 1) % n].dot(&d));
             }
         }
     }
