@@ -153,8 +153,9 @@ enum Crossing {
 
 fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
     let mut near_end = false;
-    // Each edge of b whose bounding circle reaches a's is moved into a's
-    // frame once and tested against the edges of a whose circles it meets.
+    // Each edge of b whose bounding circle reaches a's is tested against the
+    // edges of a whose circles and rectangles its own meet; it is moved into
+    // a's frame in stages, each at most once: circle, rectangle, the rest.
     let ra = a.circumradius() + tol;
     for eb in &b.placed {
         let cb = eb.moved_bound_center(m);
@@ -162,14 +163,18 @@ fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
         if cb.norm_squared() >= reach * reach {
             continue;
         }
-        let eb = eb.moved(m, cb);
+        let (box_center, box_u) = eb.moved_box(m);
+        let mut moved = None;
         let rb = eb.bound_radius + tol;
         for ea in &a.placed {
             let r = ea.bound_radius + rb;
-            if (ea.bound_center - cb).norm_squared() >= r * r || ea.boxes_apart(&eb, tol) {
+            if (ea.bound_center - cb).norm_squared() >= r * r
+                || ea.boxes_apart(box_center, box_u, eb.box_half, tol)
+            {
                 continue;
             }
-            match crossing(ea, &eb, tol) {
+            let eb = moved.get_or_insert_with(|| eb.moved(m, cb, box_center, box_u));
+            match crossing(ea, eb, tol) {
                 Crossing::Proper => return true,
                 Crossing::NearEnd => near_end = true,
                 Crossing::None => {}

@@ -92,13 +92,14 @@ impl Placed {
         p
     }
 
-    /// Whether the edges' rectangles are apart by at least `tol` along an
-    /// axis of either (then the edges cannot meet).
+    /// Whether this edge's rectangle and another one (centre `center`, axis
+    /// `u`, half extents `half`) are apart by at least `tol` along an axis of
+    /// either (then the edges cannot meet).
     #[inline(always)]
-    pub fn boxes_apart(&self, other: &Placed, tol: f64) -> bool {
-        let d = other.box_center - self.box_center;
-        let (u1, u2) = (self.box_u, other.box_u);
-        let (h1, h2) = (self.box_half, other.box_half);
+    pub fn boxes_apart(&self, center: Vec2, u: Vec2, half: Vec2, tol: f64) -> bool {
+        let d = center - self.box_center;
+        let (u1, u2) = (self.box_u, u);
+        let (h1, h2) = (self.box_half, half);
         let c = u1.dot(&u2).abs();
         let s = cross(u1, u2).abs();
         let du1 = d.dot(&u1).abs();
@@ -117,10 +118,17 @@ impl Placed {
         m.apply(self.bound_center)
     }
 
-    /// The edge moved by `m`, its bounding circle centre `bound_center`
+    /// The rectangle's centre and axis moved by `m`.
+    #[inline(always)]
+    pub fn moved_box(&self, m: &Motion) -> (Vec2, Vec2) {
+        let u = self.box_u;
+        (m.apply(self.box_center), Vec2::new(m.c * u.x - m.s * u.y, m.s * u.x + m.c * u.y))
+    }
+
+    /// The edge moved by `m`, its bounding circle centre and rectangle
     /// already moved.
     #[inline(always)]
-    pub fn moved(&self, m: &Motion, bound_center: Vec2) -> Placed {
+    pub fn moved(&self, m: &Motion, bound_center: Vec2, box_center: Vec2, box_u: Vec2) -> Placed {
         let rot = |v: Vec2| Vec2::new(m.c * v.x - m.s * v.y, m.s * v.x + m.c * v.y);
         let arc = self.arc;
         Placed {
@@ -128,8 +136,8 @@ impl Placed {
             to: m.apply(self.to),
             bound_center,
             bound_radius: self.bound_radius,
-            box_center: m.apply(self.box_center),
-            box_u: rot(self.box_u),
+            box_center,
+            box_u,
             box_half: self.box_half,
             arc,
             center: if arc { m.apply(self.center) } else { self.center },
