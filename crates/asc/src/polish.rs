@@ -389,7 +389,21 @@ fn pair_contacts(features: &Features, pair: &Pair, cutoff: f64, below: f64, out:
 }
 
 /// Polishes `packing` (assumed overlap-free). `report(packing)` is called
-/// after every kept step; it returns false to stop.
+/// after every kept step; it returns false to stop. The result depends only
+/// on the inputs.
+///
+/// # Example
+/// ```
+/// use densest_asc::{polish, Packing, Polish};
+/// use densest_shapes::{families, Vec2};
+/// use nalgebra::Matrix2;
+/// // A square of side 2 in a slightly too large, slightly sheared cell.
+/// let square = families::fat_cross(1.0).unwrap();
+/// let lattice = Matrix2::new(2.001, 0.0003, 0.0, 2.002);
+/// let start = Packing { lattice, frac: vec![Vec2::new(0.5, 0.5)], angle: vec![0.001] };
+/// let out = polish(&square, &start, &Polish::default(), |_| true);
+/// assert!((out.packing.density(square.area()) - 1.0).abs() < 1e-12); // squares tile
+/// ```
 pub fn polish(
     shape: &Shape,
     packing: &Packing,
