@@ -1,7 +1,9 @@
 //! The adaptive-shrinking-cell search (Atkinson, Jiao & Torquato 2012,
 //! Sec. III): cycles of random particle movements and random cell strains
 //! biased to shrink the cell, followed for convex shapes by a fine-tuning
-//! pass from the best packing found.
+//! pass from the best packing found. Whenever a stage stalls, and at the end,
+//! the best packing is polished by sequential linear programming
+//! ([`crate::polish()`]).
 
 use crate::moves::{MoveSizes, StrainStep};
 use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE};
@@ -64,7 +66,8 @@ impl Default for Stage {
 }
 
 /// The whole schedule: quick compressions from random starts, the main
-/// search from the densest of them and, for convex shapes, fine-tuning.
+/// search from the densest of them, for convex shapes fine-tuning, and the
+/// polishing stage.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Schedule {
     /// Independent compressions from random dilute starts (each stops at
@@ -75,7 +78,9 @@ pub struct Schedule {
     pub main: Stage,
     /// Fine-tuning from the best packing (convex shapes only; `None` skips it).
     pub fine_tune: Option<FineTune>,
-    /// Deterministic polishing of the best packing at the end (`None` skips it).
+    /// Deterministic polishing (sequential linear programming) of the best
+    /// packing whenever a quench or stage stalls, and at the end (`None`
+    /// skips it).
     pub polish: Option<Polish>,
 }
 
