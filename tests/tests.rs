@@ -2,6 +2,7 @@
 
 mod bad_inputs;
 mod billiards;
+mod gsd;
 mod lattice;
 mod run;
 mod shapes_cli;

@@ -46,6 +46,9 @@ pub struct RunArgs {
     /// Print one JSON object on stdout instead of a table.
     #[arg(long)]
     json: bool,
+    /// Also write the best packing as a GSD file (HOOMD schema).
+    #[arg(long, value_name = "FILE")]
+    gsd: Option<PathBuf>,
     /// Skip the fine-tuning stage.
     #[arg(long)]
     no_fine_tune: bool,
@@ -251,6 +254,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         PackingJson::new(&best.outcome.best, shape, &plan.shape.family, &plan.shape.params, Some(best.seed));
     json.interrupted = interrupted || best.outcome.interrupted;
     write_outputs(&out_dir, &json, shape, &best.outcome.best)?;
+    if let Some(gsd) = &args.gsd {
+        crate::gsd_export::write(gsd, &json, shape)?;
+    }
     if args.json {
         let runs: Vec<_> = results
             .iter()

@@ -85,6 +85,9 @@ struct PointResult {
     elapsed_s: f64,
     reference: Option<ReferenceJson>,
     runs: Vec<SeedJson>,
+    /// The Slurm job that ran the point, if one did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    slurm_job_id: Option<String>,
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -354,6 +357,7 @@ fn run_point(pdir: &Path) -> Result<Option<PointResult>> {
                 trial_moves: r.outcome.trial_moves,
             })
             .collect(),
+        slurm_job_id: std::env::var("SLURM_JOB_ID").ok(),
     };
     write_atomic(&pdir.join(RESULT), (serde_json::to_string_pretty(&result)? + "\n").as_bytes())?;
     Ok(Some(result))

@@ -5,11 +5,13 @@
 
 mod billiards_cmd;
 mod cmd_check;
+mod cmd_convert;
 mod cmd_overlap;
 mod cmd_run;
 mod cmd_shape;
 mod cmd_sweep;
 mod cmd_verify;
+mod gsd_export;
 mod lattice_cmd;
 mod packing_file;
 mod picture;
@@ -42,6 +44,8 @@ enum Command {
     Check(cmd_check::CheckArgs),
     /// Re-check a packing file: overlaps, φ, smallest gap.
     Verify(cmd_verify::VerifyArgs),
+    /// Write a packing file as GSD (HOOMD schema) for OVITO and HOOMD-blue.
+    Convert(cmd_convert::ConvertArgs),
     /// Overlap test of two shapes on a file of poses.
     Overlap(cmd_overlap::OverlapArgs),
     /// Densest packing of one aligned body per site of a fixed lattice.
@@ -55,6 +59,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Shape(args) => cmd_shape::run(args),
         Command::Overlap(args) => cmd_overlap::run(args),
+        Command::Convert(args) => cmd_convert::run(args),
         Command::Run(args) => cmd_run::run(args),
         Command::Verify(args) => cmd_verify::run(args),
         Command::Check(args) => cmd_check::run(args),
