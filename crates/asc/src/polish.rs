@@ -581,15 +581,25 @@ mod tests {
     }
 
     #[test]
-    fn concave_arc_and_spiked_shapes_only_gain() {
-        for shape in [
-            families::fat_cross(0.3).unwrap(),
-            families::curved_triangle(0.3).unwrap(),
-            families::moon(-0.5).unwrap(),
-            families::curved_triangle(-1.5).unwrap(),
-        ] {
+    fn concave_arc_and_spiked_shapes_gain() {
+        // From short searches (300 cycles) far from converged: the concave
+        // cross and the convex arc triangle polish to their optima, the
+        // crescent and the spiked triangle (two-sided spikes; regression: a
+        // vertex across a spike by the touching tolerance used to be faced
+        // the wrong way, and no step was ever kept) at least gain.
+        let cases = [
+            (families::fat_cross(0.3).unwrap(), Some((204.0 / 205.0, 1e-12))),
+            (families::curved_triangle(0.3).unwrap(), Some((0.930217, 5e-7))),
+            (families::moon(-0.5).unwrap(), None),
+            (families::curved_triangle(-1.5).unwrap(), None),
+        ];
+        for (shape, optimum) in cases {
             let (before, after) = search_then_polish(&shape, 2, 2, 300);
-            assert!(after >= before, "{}: {before} -> {after}", shape.label());
+            let label = shape.label();
+            assert!(after > before + 1e-4, "{label}: {before} -> {after}");
+            if let Some((phi, tol)) = optimum {
+                assert!((after - phi).abs() < tol, "{label}: {after} vs {phi}");
+            }
         }
     }
 }
