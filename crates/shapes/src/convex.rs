@@ -100,9 +100,7 @@ impl ConvexPolygon {
     fn closest_normal(&self, d: Vec2) -> (usize, f64, f64, f64) {
         let n = self.normals.len();
         let steps = self.fan.len();
-        // The nearest step, by adding 2^52 (which rounds to an integer in
-        // the low bits); a pseudo-angle close to 4 wraps to 0.
-        let k = ((pseudo_angle(d) * (steps as f64 * 0.25) + ROUNDER).to_bits() as usize) & (steps - 1);
+        let k = fan_index(d, steps);
         let mut i = self.fan[k] as usize;
         let dot = |i: usize| self.normals[i].dot(&d);
         let mut best = dot(i);
@@ -127,6 +125,14 @@ impl ConvexPolygon {
 /// integer in the low bits of the sum.
 const ROUNDER: f64 = 4_503_599_627_370_496.0;
 
+/// The entry of a fan of `steps` (a power of two) equally spaced
+/// pseudo-angles nearest to the direction `d`: by adding 2^52, which rounds
+/// to an integer in the low bits; a pseudo-angle close to 4 wraps to 0.
+#[inline(always)]
+pub(crate) fn fan_index(d: Vec2, steps: usize) -> usize {
+    ((pseudo_angle(d) * (steps as f64 * 0.25) + ROUNDER).to_bits() as usize) & (steps - 1)
+}
+
 /// A monotone stand-in for the polar angle of `d`, in `[0, 4)`: quarter
 /// turns counted by the integer part, `y/(|x| + |y|)` within them.
 #[inline(always)]
@@ -142,7 +148,7 @@ fn pseudo_angle(d: Vec2) -> f64 {
 }
 
 /// A direction with the given pseudo-angle (the inverse of [`pseudo_angle`]).
-fn pseudo_angle_direction(p: f64) -> Vec2 {
+pub(crate) fn pseudo_angle_direction(p: f64) -> Vec2 {
     match p {
         p if p < 1.0 => Vec2::new(1.0 - p, p),
         p if p < 2.0 => Vec2::new(1.0 - p, 2.0 - p),

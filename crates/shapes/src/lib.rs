@@ -14,6 +14,7 @@
 //! This crate does geometry only: no randomness, threads or files.
 
 mod convex;
+mod convex_arcs;
 pub mod edge;
 mod error;
 pub mod families;

@@ -16,6 +16,7 @@
 //!    still contain the other, which a point-in-shape test settles.
 
 use crate::convex::{Motion, rect_rect_overlap, rect_star_overlap, sat_overlap};
+use crate::convex_arcs::convex_arcs_overlap;
 use crate::edge::{Vec2, cross};
 use crate::intersect::edge_distance;
 use crate::placed::Placed;
@@ -111,7 +112,10 @@ pub fn overlaps_within(a: &Shape, b: &Shape, b_in_a: &Pose, relative_tolerance: 
         (Collider::ConvexPolygon(p), Collider::PolygonUnion(qs)) => {
             pieces_overlap(std::slice::from_ref(p), qs, &m, tol)
         }
-        (Collider::General, _) | (_, Collider::General) => general_overlap(a, b, &m, tol),
+        (Collider::General, _) | (_, Collider::General) => match (&a.convex_arcs, &b.convex_arcs) {
+            (Some(x), Some(y)) => convex_arcs_overlap(x, y, &m, tol),
+            _ => general_overlap(a, b, &m, tol),
+        },
     }
 }
 
@@ -151,7 +155,7 @@ enum Crossing {
     NearEnd,
 }
 
-fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
+pub(crate) fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
     let mut near_end = false;
     // Each edge of b whose bounding circle reaches a's is tested against the
     // edges of a whose circles and rectangles its own meet; it is moved into

@@ -2,6 +2,7 @@
 //! data the overlap test needs.
 
 use crate::convex::{ConvexPolygon, RectStar};
+use crate::convex_arcs::ConvexArcs;
 use crate::edge::{Arc, Edge, Segment, Vec2, cross};
 use crate::error::ShapeError;
 use crate::intersect::{edge_distance, edge_intersections};
@@ -61,6 +62,8 @@ pub struct Shape {
     pub(crate) deep_point: Vec2,
     /// The convex pieces as rectangles about one centre, when they are.
     pub(crate) rect_star: Option<RectStar>,
+    /// A convex shape's support features.
+    pub(crate) convex_arcs: Option<ConvexArcs>,
 }
 
 impl Shape {
@@ -153,6 +156,7 @@ impl Shape {
             pieces: Vec::new(),
             deep_point: Vec2::zeros(),
             rect_star: None,
+            convex_arcs: None,
         };
         shape.pieces = monotone_pieces(&shape.boundary);
         for (k, s) in shape.spikes.iter().enumerate() {
@@ -176,6 +180,13 @@ impl Shape {
         shape.convex = shape.spikes.is_empty() && is_convex(&shape.boundary);
         shape.centrally_symmetric = is_centrally_symmetric(&shape, tol);
         shape.deep_point = deepest_sample(&shape);
+        // The support walk covers the cone of directions allowed by the
+        // inradii, so it pays for round shapes with several edges; with only
+        // two (moons) the edge pairs are fewer than the walk's steps
+        // (measured on the bench's shapes).
+        if shape.convex && shape.boundary.len() >= 3 && shape.inradius >= 0.5 * shape.circumradius {
+            shape.convex_arcs = ConvexArcs::new(&shape.boundary, shape.inradius);
+        }
         let polygon = shape.boundary.iter().all(|e| matches!(e, Edge::Segment(_))) && shape.spikes.is_empty();
         shape.collider = if polygon && shape.convex {
             Collider::ConvexPolygon(ConvexPolygon::new(shape.boundary.iter().map(Edge::from).collect()))
