@@ -188,6 +188,17 @@ fn wrap_index(c: i64, m: usize, periodic: bool) -> Option<(usize, f64)> {
     }
 }
 
+/// Largest disk count for which the Gauss–Newton polish runs (its CGLS
+/// solves cost about n² operations: a minute at n = 2000).
+pub const POLISH_MAX_N: usize = 500;
+
+/// An unpolished packing's rattlers: disks that received less than this
+/// fraction of the mean normal momentum in the last window of collisions.
+const RATTLER_LOAD: f64 = 0.01;
+
+/// Loosest contact tolerance an unpolished packing may be analysed with.
+const MAX_RESOLUTION: f64 = 1e-6;
+
 /// Candidate contact thresholds, best first: the geometric middles of the
 /// largest jumps (factor at least 30) in the sorted relative gaps below
 /// 1e-4. Gaps below 1e-14 (round-off) count as 1e-14.
@@ -492,16 +503,29 @@ fn slp(geo: &Geometry, pos: &[[f64; 2]], r: f64) -> (Vec<[f64; 2]>, f64) {
     (p, rr)
 }
 
+/// What the event-driven run hands to the analysis besides the centres.
+pub(crate) struct EndState<'a> {
+    /// Base radius when the dynamics stopped.
+    pub r: f64,
+    /// Relative gap the dynamics resolves (a multiple of `1/Z`).
+    pub resolution: f64,
+    /// Per disk: momentum received in the last window, if known.
+    pub load: Option<&'a [f64]>,
+    /// Collisions processed.
+    pub collisions: u64,
+    /// Why the dynamics stopped.
+    pub stop: StopReason,
+}
+
 /// Polishes (if asked), identifies contacts and rattlers, builds the result.
 pub(crate) fn finish_packing(
     container: Container,
     pos: Vec<[f64; 2]>,
     s: Vec<f64>,
-    r_dyn: f64,
-    collisions: u64,
+    end: EndState,
     do_polish: bool,
-    stop: StopReason,
 ) -> Packing {
+    let EndState { r: r_dyn, resolution, load, collisions, stop } = end;
     let geo = Geometry { container, frame: container.frame(), walls: container.walls(), s: &s };
     let phi_scale = std::f64::consts::PI * s.iter().map(|x| x * x).sum::<f64>() / container.area();
     let r_dynamics = r_dyn;
@@ -512,7 +536,7 @@ pub(crate) fn finish_packing(
     let threshold = thresholds.first().copied();
     let mut final_pos = pos.clone();
     let mut polished = false;
-    if do_polish {
+    if do_polish && pos.len() <= POLISH_MAX_N {
         // Try the three most convincing contact sets; keep the densest valid result.
         let mut best_r = r_dyn * (1.0 - 1e-12);
         for &t in thresholds.iter().take(3) {
@@ -534,8 +558,24 @@ pub(crate) fn finish_packing(
     if !r_final.is_finite() {
         r_final = r_dyn;
     }
-    let tol = if polished { CONTACT_TOL } else { threshold.unwrap_or(CONTACT_TOL).max(CONTACT_TOL) };
-    let (contacts, rattlers, min_gap) = analyse(container, &final_pos, &s, r_final, tol);
+    // Unpolished: contacts are the gaps below the clear jump of the gap
+    // distribution if there is one, else below the resolution of the
+    // dynamics (a multiple of its distance to jamming).
+    let tol = if polished {
+        CONTACT_TOL
+    } else {
+        threshold.unwrap_or(resolution).clamp(CONTACT_TOL, MAX_RESOLUTION)
+    };
+    let (contacts, mut rattlers, min_gap) = analyse(container, &final_pos, &s, r_final, tol);
+    if let (false, Some(load)) = (polished, load) {
+        // Not jammed to the paper's precision: the dynamics itself says who
+        // is held. Disks of the stressed network take part in the collisions
+        // that carry the pressure; a rattler only hits its cage now and then.
+        let mean = load.iter().sum::<f64>() / load.len().max(1) as f64;
+        if mean > 0.0 {
+            rattlers = (0..load.len()).filter(|&i| load[i] < RATTLER_LOAD * mean).collect();
+        }
+    }
     let disks = final_pos
         .iter()
         .zip(&s)
@@ -577,7 +617,13 @@ mod tests {
         let pos = vec![[0.25 + 1e-9, 0.25], [0.75, 0.25 - 2e-9], [0.25, 0.75], [0.75 + 1e-9, 0.75 + 1e-9]];
         let s = vec![1.0; 4];
         let r = max_radius_brute(&pos);
-        let p = finish_packing(Container::Square, pos, s, r, 0, true, StopReason::Jammed);
+        let p = finish_packing(
+            Container::Square,
+            pos,
+            s,
+            EndState { r, resolution: 1e-12, load: None, collisions: 0, stop: StopReason::Jammed },
+            true,
+        );
         assert!(p.polished);
         assert!((p.disks[0].r - 0.25).abs() < 1e-14, "{}", p.disks[0].r);
         // 4 pair contacts + 8 wall contacts, no rattlers.

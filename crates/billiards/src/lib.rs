@@ -20,13 +20,26 @@
 //! `σ'` is the growth rate of the contact distance, so the disks always
 //! separate; walls reflect the same way.
 //!
+//! Near jamming the growth is slowed: once the reduced pressure `Z` (from
+//! the collision virial) exceeds 1000, each window may grow `R` by at most
+//! a quarter of its estimated distance to jamming `1/Z`. The structure is
+//! frozen by then; the slow final approach lets nearly straight chains and
+//! loose grain boundaries settle instead of arresting in a Zeno cascade of
+//! collisions, so `R` converges geometrically, window by window.
+//!
 //! The run stops when the relative growth of `R` over a window of collisions
-//! falls below a threshold. The jammed configuration is then *polished*:
-//! the contact network is identified from the gap distribution, and a
-//! Gauss–Newton solve (minimum-norm steps by CGLS) makes every contact exact,
-//! which moves the density to the jammed optimum of that network to ~1e-13.
-//! Contacts are finally identified at `d(1 + 1e-12)` as in the paper, and
+//! (`50 n` collisions by default) falls below a threshold (1e-12), i.e. when
+//! `Z ≳ 2·10¹¹`. Small packings (up to [`POLISH_MAX_N`] disks) are then
+//! *polished*: the contact network is identified from the gap distribution,
+//! and a Gauss–Newton solve (minimum-norm steps by CGLS) makes every contact
+//! exact, which moves the density to the jammed optimum of that network to
+//! ~1e-13; contacts are identified at `d(1 + 1e-12)` as in the paper, and
 //! rattlers are the disks whose contact directions do not surround them.
+//! Larger packings keep the configuration of the dynamics: contacts are the
+//! gaps below the clear jump of the gap distribution or, failing one, below
+//! `30/Z` (the resolution of the run, reported as `contact_tol`), and the
+//! rattlers are the disks that took (almost) no part in the collisions of
+//! the last window, i.e. carry no load.
 //!
 //! The crate never prints or opens files; progress goes to an [`Observer`].
 //!
@@ -48,7 +61,7 @@ pub mod container;
 mod sim;
 pub mod start;
 
-pub use analysis::{CONTACT_TOL, Contact, ContactKind, SLP_MAX_N, analyse};
+pub use analysis::{CONTACT_TOL, Contact, ContactKind, POLISH_MAX_N, SLP_MAX_N, analyse};
 pub use container::{Container, Frame, Wall};
 pub use sim::{Progress, Simulation};
 
@@ -181,7 +194,9 @@ pub struct Packing {
     pub phi_dynamics: f64,
     /// Contacts at relative tolerance [`Packing::contact_tol`].
     pub contacts: Vec<Contact>,
-    /// Indices of the rattlers.
+    /// Indices of the rattlers: polished packings, disks whose contact
+    /// directions do not surround them (peeled recursively); unpolished ones,
+    /// disks that received under 1% of the mean momentum in the last window.
     pub rattlers: Vec<usize>,
     /// Relative gap below which two bodies count as touching.
     pub contact_tol: f64,

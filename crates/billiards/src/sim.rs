@@ -13,9 +13,23 @@ use std::f64::consts::PI;
 
 use rand::Rng;
 
-use crate::analysis::finish_packing;
+use crate::analysis::{EndState, finish_packing};
 use crate::container::{Container, Frame, Wall};
 use crate::{BilliardsError, Observer, Packing, Params, Start, StopReason};
+
+/// Fraction of the estimated distance to jamming the radius may grow by in
+/// one window (see `Simulation::scheduled_growth`).
+const APPROACH: f64 = 0.25;
+
+/// The growth is slowed only once the reduced pressure exceeds this, when
+/// the disks are within about 1/1000 of a radius of their final places and
+/// the structure (grains, their boundaries) is frozen: before that the
+/// expansion rate E alone sets the structure.
+const FREEZE_PRESSURE: f64 = 1e3;
+
+/// Contact tolerance of an unpolished packing, in units of the estimated
+/// relative distance to jamming `1/Z`.
+const RESOLUTION_FACTOR: f64 = 30.0;
 
 /// One moving disk.
 #[derive(Clone, Copy, Debug)]
@@ -128,6 +142,9 @@ pub struct Progress {
     pub phi: f64,
     /// Relative growth of the radius over the last window.
     pub rel_growth: f64,
+    /// Reduced pressure `Z − 1 = PA/(NkT) − 1` over the last window, from
+    /// the collision virial; the relative distance to jamming is about `1/Z`.
+    pub pressure: f64,
     /// Simulated time since the start.
     pub time: f64,
 }
@@ -168,7 +185,25 @@ pub struct Simulation {
     cal: Calendar,
     now: f64,
     r0: f64,
+    /// Growth rate of the base radius now.
     g: f64,
+    /// Growth rate asked for (the expansion rate E).
+    g_nominal: f64,
+    /// Sum over this window's pair collisions of the normal momentum
+    /// transfer times the contact distance (the collision virial).
+    virial: f64,
+    /// Reduced pressure `PA/(NkT) − 1` of the last window (0 before the first).
+    pressure: f64,
+    /// Σ|v|² now (tracked through collisions).
+    v2: f64,
+    /// Time-integrated kinetic energy of the window so far.
+    ke_dt: f64,
+    /// Simulated time of the window so far (closed stretches).
+    window_dt: f64,
+    /// Per body: normal momentum received in pair collisions this window.
+    load: Vec<f64>,
+    /// The same over the last finished window.
+    last_load: Vec<f64>,
     speed: f64,
     time_offset: f64,
     collisions: u64,
@@ -340,6 +375,14 @@ impl Simulation {
             now: 0.0,
             r0,
             g: 0.5 * params.rate * spacing,
+            g_nominal: 0.5 * params.rate * spacing,
+            virial: 0.0,
+            pressure: 0.0,
+            v2: 0.0,
+            ke_dt: 0.0,
+            window_dt: 0.0,
+            load: vec![0.0; n],
+            last_load: vec![0.0; n],
             speed: spacing,
             time_offset: 0.0,
             collisions: 0,
@@ -423,7 +466,7 @@ impl Simulation {
 
     /// Removes the mean velocity (fully periodic cells) and rescales to an
     /// r.m.s. speed of one mean spacing per unit time.
-    fn normalise_velocities(&mut self) -> Result<(), BilliardsError> {
+    fn normalise_velocities(&mut self) -> Result<f64, BilliardsError> {
         let n = self.bodies.len() as f64;
         if self.frame.periodic[0] && self.frame.periodic[1] && self.bodies.len() > 1 {
             let mut mean = [0.0; 2];
@@ -441,7 +484,7 @@ impl Simulation {
             return Err(BilliardsError::Numerical("velocities became non-finite".into()));
         }
         if ms == 0.0 {
-            return Ok(());
+            return Ok(0.0);
         }
         let f = self.speed / ms.sqrt();
         for b in &mut self.bodies {
@@ -449,11 +492,18 @@ impl Simulation {
             b.v[1] *= f;
             b.ver = b.ver.wrapping_add(1);
         }
-        Ok(())
+        self.v2 = n * self.speed * self.speed;
+        Ok(ms)
     }
 
     /// Moves the time origin to now and predicts every body afresh.
     fn rebuild_calendar(&mut self) {
+        self.reset_time_origin();
+        self.predict_all();
+    }
+
+    /// Moves every body and the time origin to now.
+    fn reset_time_origin(&mut self) {
         self.advance_all();
         self.r0 = self.radius();
         self.time_offset += self.now;
@@ -461,6 +511,10 @@ impl Simulation {
         for b in &mut self.bodies {
             b.t = 0.0;
         }
+    }
+
+    /// Predicts every body afresh into an empty calendar.
+    fn predict_all(&mut self) {
         self.cal.reset(self.bodies.len());
         for i in 0..self.bodies.len() {
             self.predict(i);
@@ -516,6 +570,13 @@ impl Simulation {
                         continue;
                     }
                     let c = d0 * d0 + d1 * d1 - sig * sig;
+                    // Overlapping by round-off but already separating faster
+                    // than the growth (normal speed ≥ σ'): no collision now or
+                    // later (`collide_pair` would leave them alone, and a
+                    // collision at once would repeat for ever).
+                    if c <= 0.0 && b + sig * sigp >= (c + sig * sig).max(0.0).sqrt() * sigp {
+                        continue;
+                    }
                     if let Some(u) = pair_time(a, b, c) {
                         let t = now + u;
                         if t < best_t {
@@ -622,6 +683,10 @@ impl Simulation {
             let sigp = (bi.s + bj.s) * self.g;
             if vn < sigp {
                 let k = vn - sigp;
+                self.virial -= k * len;
+                self.v2 -= 2.0 * k * sigp;
+                self.load[i] -= k;
+                self.load[j] -= k;
                 let (vi, vj) = (&mut self.bodies[i].v, [k * nrm[0], k * nrm[1]]);
                 vi[0] += vj[0];
                 vi[1] += vj[1];
@@ -641,6 +706,7 @@ impl Simulation {
         let vn = b.v[0] * nrm[0] + b.v[1] * nrm[1];
         if vn < g {
             let k = 2.0 * (g - vn);
+            self.v2 += 2.0 * k * g;
             b.v[0] += k * nrm[0];
             b.v[1] += k * nrm[1];
         }
@@ -687,7 +753,7 @@ impl Simulation {
 
     /// Processes events until `count` more collisions have happened or the
     /// next window boundary is reached; returns the number processed.
-    fn run_until(&mut self, target: u64) -> u64 {
+    fn run_until(&mut self, target: u64) -> Result<u64, BilliardsError> {
         let start = self.collisions;
         while self.collisions < target {
             let i = self.cal.top();
@@ -728,10 +794,11 @@ impl Simulation {
                 _ => {
                     self.transfer(i, e.other);
                     self.predict(i);
+                    continue;
                 }
             }
         }
-        self.collisions - start
+        Ok(self.collisions - start)
     }
 
     /// Processes `count` collisions (crossing window boundaries, with their
@@ -740,7 +807,7 @@ impl Simulation {
         let target = self.collisions + count;
         while self.collisions < target {
             let upto = target.min(self.next_window);
-            if self.run_until(upto) == 0 && self.collisions < upto {
+            if self.run_until(upto)? == 0 && self.collisions < upto {
                 break;
             }
             if self.collisions >= self.next_window {
@@ -757,9 +824,58 @@ impl Simulation {
         let growth = if r > 0.0 { (r - self.last_r) / r } else { f64::INFINITY };
         self.last_r = r;
         self.last_growth = growth;
-        self.normalise_velocities()?;
-        self.rebuild_calendar();
+        self.close_segment()?;
+        let g = self.scheduled_growth(r);
+        self.reset_time_origin();
+        // At the time origin a new rate keeps R continuous.
+        self.g = g;
+        self.predict_all();
         Ok(growth)
+    }
+
+    /// Ends a stretch of constant kinetic scale: adds its time and its
+    /// time-integrated kinetic energy to the window's, and rescales the
+    /// velocities (the heat drain). Leaves the calendar to the caller.
+    fn close_segment(&mut self) -> Result<(), BilliardsError> {
+        let dt = self.now;
+        let v2_end = self.v2;
+        let v2_start = self.bodies.len() as f64 * self.speed * self.speed;
+        // KE = Σ|v|²/2, averaged over the stretch (it only grows, smoothly).
+        self.ke_dt += 0.25 * (v2_start + v2_end) * dt;
+        self.window_dt += dt;
+        self.normalise_velocities()?;
+        Ok(())
+    }
+
+    /// Growth rate for the next window: the nominal one, unless that would
+    /// grow the radius by more than [`APPROACH`] of its estimated distance
+    /// to jamming within one window.
+    ///
+    /// Near jamming the reduced pressure `Z = PA/(NkT)` of hard disks is
+    /// `≈ 1/(1 − R/R_J)`, and `Z − 1` is the collision virial over
+    /// `2 Δt · KE`. Slowing the growth as `Z` rises keeps every window a
+    /// small step of a quasi-static compression, so the disks can relax
+    /// (straighten out, buckle chains) before the contacts close; at the
+    /// nominal rate a fast run arrests in a Zeno sequence of collisions
+    /// along nearly straight chains, long before the packing is
+    /// mechanically jammed.
+    fn scheduled_growth(&mut self, r: f64) -> f64 {
+        let ke = std::mem::take(&mut self.ke_dt);
+        let dt = std::mem::take(&mut self.window_dt);
+        let virial = std::mem::take(&mut self.virial);
+        std::mem::swap(&mut self.load, &mut self.last_load);
+        self.load.iter_mut().for_each(|x| *x = 0.0);
+        if !(dt > 0.0 && ke > 0.0 && virial > 0.0 && r > 0.0) {
+            return self.g_nominal;
+        }
+        let z = virial / (2.0 * ke);
+        self.pressure = z;
+        if z < FREEZE_PRESSURE {
+            return self.g_nominal;
+        }
+        // Relative distance to jamming ≈ 1/Z; allow APPROACH of it per window.
+        let g = APPROACH * r / (z * dt);
+        g.min(self.g_nominal)
     }
 
     /// Runs to jamming (or the collision limit, or until the observer says stop).
@@ -769,7 +885,7 @@ impl Simulation {
                 return Ok(StopReason::CollisionLimit);
             }
             let upto = self.next_window.min(self.max_collisions);
-            let done = self.run_until(upto);
+            let done = self.run_until(upto)?;
             if done == 0 && self.collisions < upto {
                 // Empty calendar: nothing can move any more.
                 return Ok(StopReason::Jammed);
@@ -782,6 +898,7 @@ impl Simulation {
                 collisions: self.collisions,
                 phi: self.phi(),
                 rel_growth: growth,
+                pressure: self.pressure,
                 time: self.time_offset + self.now,
             };
             if !observer.progress(&p) {
@@ -804,7 +921,14 @@ impl Simulation {
     /// Analyses (and by default polishes) the current configuration.
     pub fn finish(&mut self, stop: StopReason) -> Packing {
         let (pos, s, r) = self.state();
-        finish_packing(self.container, pos, s, r, self.collisions, self.polish, stop)
+        // Contacts of an unpolished packing are resolved to a few times the
+        // distance to jamming.
+        let resolution = if self.pressure > 0.0 { RESOLUTION_FACTOR / self.pressure } else { 1.0 };
+        let load = std::mem::take(&mut self.last_load);
+        let end = EndState { r, resolution, load: Some(&load), collisions: self.collisions, stop };
+        let p = finish_packing(self.container, pos, s, end, self.polish);
+        self.last_load = load;
+        p
     }
 }
 
@@ -860,7 +984,7 @@ mod tests {
         let params = Params { rate: 1.0, ..Params::new(Container::Torus { aspect: 1.0 }, 200) };
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         let mut sim = Simulation::new(&params, &mut rng).unwrap();
-        sim.run_until(20_000);
+        sim.run_until(20_000).unwrap();
         sim.advance_all();
         let p: [f64; 2] = sim.bodies.iter().fold([0.0, 0.0], |a, b| [a[0] + b.v[0], a[1] + b.v[1]]);
         assert!(p[0].abs() < 1e-9 && p[1].abs() < 1e-9, "{p:?}");
