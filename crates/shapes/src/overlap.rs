@@ -168,6 +168,13 @@ pub(crate) fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> boo
             continue;
         }
         let (box_center, box_u) = eb.moved_box(m);
+        // The rectangle against a's circle: the nearest point of the
+        // rectangle to a's centroid, per axis.
+        let along = (box_center.dot(&box_u).abs() - eb.box_half.x).max(0.0);
+        let across = (cross(box_u, box_center).abs() - eb.box_half.y).max(0.0);
+        if along * along + across * across >= ra * ra {
+            continue;
+        }
         let mut moved = None;
         let rb = eb.bound_radius + tol;
         for ea in &a.placed {
