@@ -2,19 +2,21 @@
 //! (noisy) machine: wall-clock time there is unreliable, callgrind's counts
 //! are not.
 //!
-//! `counts gen DIR` writes the uniform and near-contact pose sets of every
-//! family pair of the `overlap` bench to `DIR` (so that both sides of an A/B
-//! comparison see the same poses); `counts run DIR PAIR KIND WHO` runs one
-//! set once through `overlaps` (`WHO = densest`) or parry
-//! (`WHO = parry`, polygon and cross pairs only) inside a function that
-//! callgrind collects alone:
+//! - `counts gen DIR` writes the uniform, near-contact (1e-6) and tight
+//!   (1e-11 of the touching distance) pose sets of every family pair of the
+//!   `overlap` bench to `DIR`, so that both sides of an A/B comparison see
+//!   the same poses;
+//! - `counts run DIR PAIR KIND WHO` runs one set once through `overlaps`
+//!   (`WHO = densest`) or parry (`WHO = parry`, a polygon or the cross with
+//!   itself) inside a function that callgrind collects alone:
+//!   `valgrind --tool=callgrind --toggle-collect='*run_batch*' counts run DIR 1 near densest`;
+//! - `counts time DIR PAIR KIND [PASSES]` prints the fastest pass in ns per
+//!   call;
+//! - `counts decide DIR` prints every decision on every set, both argument
+//!   orders, for diffing two builds.
 //!
-//! ```text
-//! valgrind --tool=callgrind --toggle-collect='*run_batch*' counts run DIR 1 near densest
-//! ```
-//!
-//! `crates/shapes/benches/counts.sh` runs every set and prints the
-//! instructions per call.
+//! `crates/shapes/benches/counts.sh DIR` runs every set under callgrind and
+//! prints the instructions per call.
 
 mod common;
 

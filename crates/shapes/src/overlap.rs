@@ -7,13 +7,22 @@
 //!
 //! 1. bounding circles apart → no overlap; inscribed circles about the
 //!    centroids intersect → overlap;
-//! 2. two convex polygons → separating axes; unions of convex pieces →
-//!    separating axes per pair of pieces;
-//! 3. anything else → every pair of edges (segment, arc, spike) whose
-//!    bounding circles meet is tested for a proper crossing; a crossing within
-//!    the tolerance of an edge's end is resolved by testing how deep those
-//!    end points lie in the other shape; with no crossing, one shape may
-//!    still contain the other, which a point-in-shape test settles.
+//! 2. two convex polygons → separating axes, only those near the direction
+//!    of the offset (see [`crate::convex`]); two fat crosses → their
+//!    rectangles in closed form; other unions of convex pieces → separating
+//!    axes per pair of pieces;
+//! 3. two round convex shapes with arcs (curved triangles with k > 0,
+//!    Reuleaux; polygons with them) → the largest gap over the support
+//!    features within the inradius cone ([`crate::convex_arcs`]);
+//! 4. anything else → every pair of edges (segment, arc, spike) whose
+//!    bounding circles and chord rectangles meet is tested for a proper
+//!    crossing; a crossing within the tolerance of an edge's end is resolved
+//!    by testing how deep those end points lie in the other shape; with no
+//!    crossing, one shape may still contain the other, which a
+//!    point-in-shape test settles.
+//!
+//! Every fast path decides as the general one does outside the tolerance
+//! band (the oracle tests and the `counts` bench's `decide` mode check it).
 
 use crate::convex::{Motion, rect_rect_overlap, rect_star_overlap, sat_overlap};
 use crate::convex_arcs::convex_arcs_overlap;
