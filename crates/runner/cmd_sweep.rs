@@ -201,7 +201,10 @@ fn prepare(spec: &SweepSpec, dir: &Path) -> Result<Vec<PathBuf>> {
     let points = spec.points(plan.basis, plan.seeds);
     // Every point must build before anything is written or run.
     for point in &points {
-        plan_of(&point.sets()).map_err(|e| anyhow!("{}: point {}: {e:#}", spec.name, point.label()))?;
+        let mut p =
+            plan_of(&point.sets()).map_err(|e| anyhow!("{}: point {}: {e:#}", spec.name, point.label()))?;
+        p.basis = point.basis;
+        load_start(&p).map_err(|e| anyhow!("{}: point {}: {e:#}", spec.name, point.label()))?;
     }
     let inputs = dir.join(INPUTS);
     let copies = input_copies(&spec.base)?;

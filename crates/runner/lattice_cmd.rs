@@ -7,7 +7,7 @@
 //! orientation below, local maxima and minima marked) into `--out DIR`.
 
 use crate::packing_file::write_atomic;
-use crate::plot::{nice_ticks, trim, xml};
+use crate::plot::{nice_ticks, trim, xml, y_ticks};
 use crate::shape_file::{load_shape, parse_sets};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, ValueEnum};
@@ -538,18 +538,7 @@ fn plot(body: &Body, kind: LatticeKind, points: &[Point], singular: &[Singular],
         bot2 + 38.0,
         if log_x { " (log scale)" } else { "" }
     );
-    for t in nice_ticks(y0, y1) {
-        let y = sy(t);
-        let _ =
-            writeln!(s, r#"<line x1="{}" y1="{y:.2}" x2="{left}" y2="{y:.2}" stroke="black"/>"#, left - 5.0);
-        let _ = writeln!(
-            s,
-            r#"<text x="{}" y="{:.2}" text-anchor="end">{}</text>"#,
-            left - 8.0,
-            y + 4.0,
-            trim(t)
-        );
-    }
+    y_ticks(&mut s, y0, y1, left, sy);
     let _ = writeln!(
         s,
         r#"<text x="20" y="{}" transform="rotate(-90 20 {})" text-anchor="middle">φ</text>"#,

@@ -27,6 +27,23 @@ pub fn nice_ticks(a: f64, b: f64) -> Vec<f64> {
     (first..=last).map(|i| i as f64 * step).collect()
 }
 
+/// Round ticks with labels on a vertical axis at `left`, from `y0` to `y1`
+/// (`to_px` maps a value to its pixel row).
+pub fn y_ticks(s: &mut String, y0: f64, y1: f64, left: f64, to_px: impl Fn(f64) -> f64) {
+    for t in nice_ticks(y0, y1) {
+        let y = to_px(t);
+        let _ =
+            writeln!(s, r#"<line x1="{}" y1="{y:.2}" x2="{left}" y2="{y:.2}" stroke="black"/>"#, left - 5.0);
+        let _ = writeln!(
+            s,
+            r#"<text x="{}" y="{:.2}" text-anchor="end">{}</text>"#,
+            left - 8.0,
+            y + 4.0,
+            trim(t)
+        );
+    }
+}
+
 /// Colours of the found-φ series, one per basis size.
 const SERIES_COLOURS: [&str; 6] = ["#1f4fbf", "#d0602a", "#2a9d4b", "#8e3fb8", "#b8912a", "#2aa0b8"];
 
@@ -107,18 +124,7 @@ pub fn sweep_plot(title: &str, x_label: &str, series: &[Series], tabulated: &[Ta
         bot2 + 40.0,
         xml(x_label)
     );
-    for t in nice_ticks(y0, y1) {
-        let y = sy(t);
-        let _ =
-            writeln!(s, r#"<line x1="{}" y1="{y:.2}" x2="{left}" y2="{y:.2}" stroke="black"/>"#, left - 5.0);
-        let _ = writeln!(
-            s,
-            r#"<text x="{}" y="{:.2}" text-anchor="end">{}</text>"#,
-            left - 8.0,
-            y + 4.0,
-            trim(t)
-        );
-    }
+    y_ticks(&mut s, y0, y1, left, sy);
     let mid1 = 0.5 * (top1 + bot1);
     let _ = writeln!(
         s,
