@@ -248,8 +248,8 @@ fn containment(a: &Shape, b: &Shape, m: &Motion) -> bool {
 fn crossing(e1: &Placed, e2: &Placed, tol: f64) -> Crossing {
     match (e1.arc, e2.arc) {
         (true, true) => arc_arc(e1, e2, tol),
-        (true, false) => segment_arc(e2.from, e2.to, e1, tol),
-        (false, true) => segment_arc(e1.from, e1.to, e2, tol),
+        (true, false) => segment_arc(e2, e1, tol),
+        (false, true) => segment_arc(e1, e2, tol),
         (false, false) => segment_segment(e1.from, e1.to, e2.from, e2.to, tol),
     }
 }
@@ -308,10 +308,8 @@ fn on_arc(a: &Placed, x: Vec2, tol: f64) -> Option<bool> {
 }
 
 #[inline]
-fn segment_arc(p1: Vec2, p2: Vec2, a: &Placed, tol: f64) -> Crossing {
-    let d = p2 - p1;
-    let len = d.norm();
-    let u = d / len;
+fn segment_arc(segment: &Placed, a: &Placed, tol: f64) -> Crossing {
+    let (p1, u, len) = (segment.from, segment.box_u, segment.len);
     let w = a.center - p1;
     let h = cross(u, w);
     let r = a.radius;

@@ -25,8 +25,10 @@ pub(crate) struct Placed {
     /// a minor arc, the segment itself (zero height), or the square around a
     /// major arc's circle.
     pub box_center: Vec2,
-    /// Unit axis of that rectangle (along the chord).
+    /// Unit axis of that rectangle (along the chord): a segment's direction.
     pub box_u: Vec2,
+    /// Length of the chord (a segment's length).
+    pub len: f64,
     /// Half extents of the rectangle along `box_u` and across it.
     pub box_half: Vec2,
     /// Whether the edge is an arc (the fields below are then meaningful).
@@ -58,6 +60,7 @@ impl Placed {
             bound_radius,
             box_center: 0.5 * (e.from() + e.to()),
             box_u,
+            len: chord.norm(),
             box_half: Vec2::new(0.5 * chord.norm(), 0.0),
             arc: false,
             center: Vec2::zeros(),
@@ -138,6 +141,7 @@ impl Placed {
             bound_radius: self.bound_radius,
             box_center,
             box_u,
+            len: self.len,
             box_half: self.box_half,
             arc,
             center: if arc { m.apply(self.center) } else { self.center },
