@@ -96,8 +96,8 @@ impl Placed {
     }
 
     /// Whether this edge's rectangle and another one (centre `center`, axis
-    /// `u`, half extents `half`) are apart by at least `tol` along an axis of
-    /// either (then the edges cannot meet).
+    /// `u`, half extents `half`) are apart by at least `tol` across the axis
+    /// of either (then the edges cannot meet).
     #[inline(always)]
     pub fn boxes_apart(&self, center: Vec2, u: Vec2, half: Vec2, tol: f64) -> bool {
         let d = center - self.box_center;
@@ -105,14 +105,11 @@ impl Placed {
         let (h1, h2) = (self.box_half, half);
         let c = u1.dot(&u2).abs();
         let s = cross(u1, u2).abs();
-        let du1 = d.dot(&u1).abs();
+        // Only the two cross axes: for thin rectangles they are the ones
+        // that separate (and fewer axes still only reject what is apart).
         let dv1 = cross(u1, d).abs();
-        let du2 = d.dot(&u2).abs();
         let dv2 = cross(u2, d).abs();
-        (du1 >= h1.x + h2.x * c + h2.y * s + tol)
-            | (dv1 >= h1.y + h2.x * s + h2.y * c + tol)
-            | (du2 >= h2.x + h1.x * c + h1.y * s + tol)
-            | (dv2 >= h2.y + h1.x * s + h1.y * c + tol)
+        (dv1 >= h1.y + h2.x * s + h2.y * c + tol) | (dv2 >= h2.y + h1.x * s + h1.y * c + tol)
     }
 
     /// The bounding circle's centre moved by `m`.
