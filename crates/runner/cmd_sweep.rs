@@ -426,7 +426,10 @@ fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
     for k in keys {
         let _ = write!(csv, "{k},");
     }
-    csv.push_str("basis,seeds,phi,best_seed,reference,tabulated_phi,difference,reference_check,seconds\n");
+    csv.push_str(
+        "basis,seeds,phi,best_seed,reference,tabulated_phi,difference,independent_phi,reference_check,seconds\n",
+    );
+    let tables = reference::load()?;
     for (_, r) in &done {
         for k in keys {
             let _ = write!(csv, "{},", r.value.params.get(k).map_or(String::new(), |v| v.to_string()));
@@ -440,9 +443,15 @@ fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
             ),
             None => Default::default(),
         };
+        let independent = r
+            .reference
+            .as_ref()
+            .and_then(|t| tables.iter().find(|e| e.id == t.id))
+            .and_then(|e| e.independent())
+            .map_or(String::new(), |v| v.to_string());
         let _ = writeln!(
             csv,
-            "{},{},{:.12},{},{id},{tab},{diff},{},{:.2}",
+            "{},{},{:.12},{},{id},{tab},{diff},{independent},{},{:.2}",
             r.value.basis,
             r.value.seeds,
             r.phi,
@@ -470,7 +479,8 @@ fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
             && !tabulated.iter().any(|q| q.x == x && q.phi == t.phi)
         {
             let trusted = t.check.as_deref().is_none_or(|c| c.starts_with("reproduced") || c == "consistent");
-            tabulated.push(Tabulated { x, phi: t.phi, trusted });
+            let independent = tables.iter().find(|e| e.id == t.id).and_then(|e| e.independent());
+            tabulated.push(Tabulated { x, phi: t.phi, trusted, independent });
         }
     }
     if !done.is_empty() {

@@ -63,6 +63,8 @@ pub struct Tabulated {
     pub phi: f64,
     /// False where the tables flag the printed number as wrong or unconfirmed.
     pub trusted: bool,
+    /// The tables' own independent value, if they computed one.
+    pub independent: Option<f64>,
 }
 
 /// φ against the parameter (above) and found − tabulated (below).
@@ -78,7 +80,11 @@ pub fn sweep_plot(title: &str, x_label: &str, series: &[Series], tabulated: &[Ta
     }
     let pad_x = 0.04 * (x1 - x0);
     (x0, x1) = (x0 - pad_x, x1 + pad_x);
-    let ys = series.iter().flat_map(|s| s.points.iter().map(|p| p.1)).chain(tabulated.iter().map(|t| t.phi));
+    let ys = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .chain(tabulated.iter().map(|t| t.phi))
+        .chain(tabulated.iter().filter_map(|t| t.independent));
     let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)));
     let pad = 0.06 * (hi - lo).max(1e-4);
     let (y0, y1) = (lo - pad, hi + pad);
@@ -163,6 +169,16 @@ pub fn sweep_plot(title: &str, x_label: &str, series: &[Series], tabulated: &[Ta
             t.phi
         );
     }
+    for (t, v) in tabulated.iter().filter_map(|t| t.independent.map(|v| (t, v))) {
+        let (x, y) = (sx(t.x), sy(v));
+        let _ = writeln!(
+            s,
+            r##"<path d="M{:.2},{y:.2}h12M{x:.2},{:.2}v12" stroke="#2a7d2a" stroke-width="1.4"><title>independent {} = {v}</title></path>"##,
+            x - 6.0,
+            y - 6.0,
+            trim(t.x)
+        );
+    }
     for (i, series) in series.iter().enumerate() {
         let colour = SERIES_COLOURS[i % SERIES_COLOURS.len()];
         let mut pts = series.points.clone();
@@ -195,8 +211,8 @@ pub fn sweep_plot(title: &str, x_label: &str, series: &[Series], tabulated: &[Ta
         let _ = writeln!(
             s,
             r#"<circle cx="{}" cy="{ly}" r="4" fill="{colour}"/><text x="{}" y="{}">found, {}</text>"#,
-            right - 190.0,
-            right - 180.0,
+            right - 240.0,
+            right - 230.0,
             ly + 4.0,
             xml(&series.label)
         );
@@ -205,11 +221,23 @@ pub fn sweep_plot(title: &str, x_label: &str, series: &[Series], tabulated: &[Ta
     let _ = writeln!(
         s,
         r#"<rect x="{}" y="{}" width="9" height="9" fill="none" stroke="black"/><text x="{}" y="{}">tabulated (grey: flagged)</text>"#,
-        right - 194.5,
+        right - 244.5,
         ly - 4.5,
-        right - 180.0,
+        right - 230.0,
         ly + 4.0
     );
+    if tabulated.iter().any(|t| t.independent.is_some()) {
+        let ly = ly + 18.0;
+        let _ = writeln!(
+            s,
+            r##"<path d="M{:.1},{ly}h10M{:.1},{:.1}v10" stroke="#2a7d2a" stroke-width="1.4"/><text x="{}" y="{}">independent check (seed tables)</text>"##,
+            right - 245.0,
+            right - 240.0,
+            ly - 5.0,
+            right - 230.0,
+            ly + 4.0
+        );
+    }
     s.push_str("</svg>\n");
     s
 }

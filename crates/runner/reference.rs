@@ -25,6 +25,12 @@ pub struct Entry {
     /// How the independent check came out (`reproduced`, `inconsistent`, ...).
     #[serde(default)]
     pub check: Option<String>,
+    /// The tables' own independent value, where they computed one.
+    #[serde(default)]
+    pub my_value: Option<f64>,
+    /// The tables' own densest double lattice, where they computed one.
+    #[serde(default)]
+    pub my_value_double_lattice: Option<f64>,
     /// The shape parameters the value belongs to.
     #[serde(default)]
     pub params: toml::Table,
@@ -34,6 +40,12 @@ impl Entry {
     /// The most precise value: the exact one if known, else as printed.
     pub fn value(&self) -> Option<f64> {
         self.phi_exact.or(self.phi)
+    }
+
+    /// The value the tables' independent check computed (a lattice, double
+    /// lattice or direct optimisation), where there is one.
+    pub fn independent(&self) -> Option<f64> {
+        self.my_value.or(self.my_value_double_lattice)
     }
 }
 
