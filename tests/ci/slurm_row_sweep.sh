@@ -6,7 +6,7 @@
 # (.ci/run installs them). Stops every daemon it started, also on failure.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
-DENSEST=$ROOT/target/release/densest
+DENSEST=${CARGO_TARGET_DIR:-$ROOT/target}/release/densest
 SWEEP=$ROOT/runs/sweep_ci_fat_cross.toml
 BASE=$(mktemp -d /tmp/densest-slurm.XXXXXX)
 export SLURM_CONF=$BASE/slurm.conf ROW_HOME=$BASE/rowhome ROW_CLUSTER=local-slurm ROW_NO_PROGRESS=true
