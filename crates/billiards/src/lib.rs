@@ -4,7 +4,7 @@
 //! Disks move on straight lines, collide elastically (equal masses) and grow
 //! at a common rate until they jam. Collisions are found by an event-driven
 //! scheme: every disk has exactly one event (its next pair collision, wall
-//! collision or cell crossing) in an indexed binary-heap calendar; pair
+//! collision or cell crossing) in an indexed 4-ary-heap calendar; pair
 //! events carry the partner's trajectory counter, so that predictions made
 //! invalid by the partner's later collisions are recognised and re-predicted
 //! when they surface. A cell grid, sized for the

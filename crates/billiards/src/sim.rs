@@ -2,7 +2,7 @@
 //!
 //! Positions are stored lazily: each body keeps its centre at the time of
 //! its last update and moves on a straight line until its next event.
-//! The calendar is an indexed binary heap holding exactly one event per body,
+//! The calendar is an indexed 4-ary heap holding exactly one event per body,
 //! whose key is changed in place when the body is predicted again (so there
 //! are no stale entries to pop). A pair event records the partner's
 //! trajectory counter (`ver`, bumped whenever the partner's velocity
@@ -20,6 +20,10 @@ use crate::{BilliardsError, Observer, Packing, Params, Start, StopReason};
 /// Fraction of the estimated distance to jamming the radius may grow by in
 /// one window (see `Simulation::scheduled_growth`).
 const APPROACH: f64 = 0.25;
+
+/// Runs of at least this many disks renumber them in cell order at every
+/// window (smaller ones fit in cache anyway and keep their numbering).
+const SORT_MIN_N: usize = 4096;
 
 /// The growth is slowed only once the reduced pressure exceeds this, when
 /// the disks are within about 1/1000 of a radius of their final places and
@@ -66,7 +70,7 @@ struct Event {
 
 const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, kind: K_PAIR };
 
-/// Indexed binary min-heap of the bodies keyed by their event time: each
+/// Indexed 4-ary min-heap of the bodies keyed by their event time: each
 /// body is in it exactly once and its key is changed in place.
 #[derive(Clone, Debug, Default)]
 struct Calendar {
@@ -83,48 +87,50 @@ impl Calendar {
         self.ev = vec![NO_EVENT; n];
     }
 
-    #[inline]
-    fn key(&self, k: usize) -> f64 {
-        self.heap[k].0
-    }
-
-    #[inline]
-    fn swap(&mut self, a: usize, b: usize) {
-        self.heap.swap(a, b);
-        self.pos[self.heap[a].1 as usize] = a as u32;
-        self.pos[self.heap[b].1 as usize] = b as u32;
-    }
-
+    /// Gives body `i` the event `e`, moving it up or down the 4-ary heap
+    /// (the displaced entries shift into the hole; one index write per level).
     fn set(&mut self, i: usize, e: Event) {
         let old = self.ev[i].t;
         self.ev[i] = e;
+        let t = e.t;
         let mut k = self.pos[i] as usize;
-        self.heap[k].0 = e.t;
-        if e.t < old {
+        if t < old {
             while k > 0 {
-                let parent = (k - 1) / 2;
-                if self.key(parent) <= e.t {
+                let p = (k - 1) / 4;
+                let up = self.heap[p];
+                if up.0 <= t {
                     break;
                 }
-                self.swap(k, parent);
-                k = parent;
+                self.heap[k] = up;
+                self.pos[up.1 as usize] = k as u32;
+                k = p;
             }
         } else {
             let n = self.heap.len();
             loop {
-                let l = 2 * k + 1;
-                if l >= n {
+                let first = 4 * k + 1;
+                if first >= n {
                     break;
                 }
-                let r = l + 1;
-                let c = if r < n && self.key(r) < self.key(l) { r } else { l };
-                if self.key(c) >= e.t {
+                let mut c = first;
+                let mut ct = self.heap[first].0;
+                for (q, h) in self.heap[first + 1..n.min(first + 4)].iter().enumerate() {
+                    if h.0 < ct {
+                        ct = h.0;
+                        c = first + 1 + q;
+                    }
+                }
+                if ct >= t {
                     break;
                 }
-                self.swap(k, c);
+                let down = self.heap[c];
+                self.heap[k] = down;
+                self.pos[down.1 as usize] = k as u32;
                 k = c;
             }
         }
+        self.heap[k] = (t, i as u32);
+        self.pos[i] = k as u32;
     }
 
     #[inline]
@@ -181,7 +187,14 @@ pub struct Simulation {
     walls: Vec<Wall>,
     circle: Option<f64>,
     pub(crate) bodies: Vec<Body>,
-    cells: Vec<Vec<u32>>,
+    /// Original index (as given or drawn) of each body: large runs renumber
+    /// the bodies in cell order for memory locality.
+    ids: Vec<u32>,
+    cells: Grid,
+    /// Per axis, for cell coordinate `c` of a body, entries `c .. c + 3` give
+    /// the neighbour cells `c − 1, c, c + 1`: (index along the axis, image
+    /// shift in periods), index `u32::MAX` past a hard wall.
+    wraps: [Vec<(u32, f64)>; 2],
     cal: Calendar,
     now: f64,
     r0: f64,
@@ -370,7 +383,9 @@ impl Simulation {
             walls: container.walls(),
             circle: container.circle_radius(),
             bodies: Vec::with_capacity(n),
-            cells: vec![Vec::new(); m[0] * m[1]],
+            ids: (0..n as u32).collect(),
+            cells: Grid::new(m[0] * m[1]),
+            wraps: [wrap_table(m[0], frame.periodic[0]), wrap_table(m[1], frame.periodic[1])],
             cal: Calendar::default(),
             now: 0.0,
             r0,
@@ -404,8 +419,7 @@ impl Simulation {
             };
             let v = [normal(), normal()];
             let cell = sim.cell_of(*p);
-            let slot = sim.cells[cell].len() as u32;
-            sim.cells[cell].push(k as u32);
+            let slot = sim.cells.push(cell, k as u32);
             sim.bodies.push(Body { x: *p, v, t: 0.0, s: sizes[k], cell: cell as u32, slot, ver: 0 });
         }
         sim.normalise_velocities()?;
@@ -539,19 +553,22 @@ impl Simulation {
         let mut best_other = 0u32;
         let mut best_ver = 0u32;
 
-        let [mx, my] = self.m;
+        let mx = self.m[0];
         let cx = bi.cell as usize % mx;
         let cy = bi.cell as usize / mx;
-        let [p0, p1] = self.frame.periodic;
         let [a0, a1] = self.frame.basis;
-        for oy in -1i64..=1 {
-            let Some((ny, sy)) = neighbour_cell(cy as i64 + oy, my, p1) else { continue };
-            for ox in -1i64..=1 {
-                let Some((nx, sx)) = neighbour_cell(cx as i64 + ox, mx, p0) else { continue };
+        for &(ny, sy) in &self.wraps[1][cy..cy + 3] {
+            if ny == u32::MAX {
+                continue;
+            }
+            for &(nx, sx) in &self.wraps[0][cx..cx + 3] {
+                if nx == u32::MAX {
+                    continue;
+                }
                 let shift = [sx * a0[0] + sy * a1[0], sx * a0[1] + sy * a1[1]];
                 let ox0 = shift[0] - bi.x[0];
                 let ox1 = shift[1] - bi.x[1];
-                for &j in &self.cells[ny * mx + nx] {
+                for &j in self.cells.get(ny as usize * mx + nx as usize) {
                     if j as usize == i {
                         continue;
                     }
@@ -738,17 +755,14 @@ impl Simulation {
         }
         let new = c[1] * mx + c[0];
         // Remove from the old cell (swap-remove, fixing the moved body's slot).
-        let slot = self.bodies[i].slot as usize;
-        let cell = &mut self.cells[old];
-        cell.swap_remove(slot);
-        if slot < cell.len() {
-            let moved = cell[slot] as usize;
-            self.bodies[moved].slot = slot as u32;
+        let slot = self.bodies[i].slot;
+        if let Some(moved) = self.cells.swap_remove(old, slot) {
+            self.bodies[moved as usize].slot = slot;
         }
+        let slot = self.cells.push(new, i as u32);
         let b = &mut self.bodies[i];
         b.cell = new as u32;
-        b.slot = self.cells[new].len() as u32;
-        self.cells[new].push(i as u32);
+        b.slot = slot;
     }
 
     /// Processes events until `count` more collisions have happened or the
@@ -827,6 +841,9 @@ impl Simulation {
         self.close_segment()?;
         let g = self.scheduled_growth(r);
         self.reset_time_origin();
+        if self.bodies.len() >= SORT_MIN_N {
+            self.sort_by_cell();
+        }
         // At the time origin a new rate keeps R continuous.
         self.g = g;
         self.predict_all();
@@ -911,10 +928,43 @@ impl Simulation {
     }
 
     /// Centres (wrapped into the frame), size factors and base radius now.
+    /// Renumbers the bodies in cell order (cell by cell, each cell's list in
+    /// order), so that neighbours sit close together in memory. Called at a
+    /// time origin, before the calendar is rebuilt.
+    fn sort_by_cell(&mut self) {
+        let n = self.bodies.len();
+        let cells = self.m[0] * self.m[1];
+        let mut order = Vec::with_capacity(n);
+        for c in 0..cells {
+            order.extend(self.cells.get(c).iter().map(|&k| k as usize));
+        }
+        debug_assert_eq!(order.len(), n);
+        self.bodies = order.iter().map(|&k| self.bodies[k]).collect();
+        self.ids = order.iter().map(|&k| self.ids[k]).collect();
+        self.load = order.iter().map(|&k| self.load[k]).collect();
+        self.last_load = order.iter().map(|&k| self.last_load[k]).collect();
+        self.cells = Grid::new(cells);
+        for k in 0..n {
+            let c = self.bodies[k].cell as usize;
+            self.bodies[k].slot = self.cells.push(c, k as u32);
+        }
+    }
+
+    /// Puts per-body values back in the original numbering.
+    fn by_id<T: Copy + Default>(&self, v: impl Iterator<Item = T>) -> Vec<T> {
+        let mut out = vec![T::default(); self.bodies.len()];
+        for (k, x) in v.enumerate() {
+            out[self.ids[k] as usize] = x;
+        }
+        out
+    }
+
+    /// Centres (wrapped into the frame), size factors and base radius now,
+    /// in the original numbering.
     pub(crate) fn state(&mut self) -> (Vec<[f64; 2]>, Vec<f64>, f64) {
         self.advance_all();
-        let pos = self.bodies.iter().map(|b| self.frame.wrap(b.x)).collect();
-        let s = self.bodies.iter().map(|b| b.s).collect();
+        let pos = self.by_id(self.bodies.iter().map(|b| self.frame.wrap(b.x)));
+        let s = self.by_id(self.bodies.iter().map(|b| b.s));
         (pos, s, self.radius())
     }
 
@@ -924,11 +974,9 @@ impl Simulation {
         // Contacts of an unpolished packing are resolved to a few times the
         // distance to jamming.
         let resolution = if self.pressure > 0.0 { RESOLUTION_FACTOR / self.pressure } else { 1.0 };
-        let load = std::mem::take(&mut self.last_load);
+        let load = self.by_id(self.last_load.iter().copied());
         let end = EndState { r, resolution, load: Some(&load), collisions: self.collisions, stop };
-        let p = finish_packing(self.container, pos, s, end, self.polish);
-        self.last_load = load;
-        p
+        finish_packing(self.container, pos, s, end, self.polish)
     }
 }
 
@@ -942,20 +990,77 @@ fn centre(c: &Container) -> [f64; 2] {
     }
 }
 
-/// Cell index `n` along an axis of `count` cells, wrapped when the axis is
-/// periodic, with the image shift (−1, 0 or +1 periods) the wrap implies;
-/// `None` past a hard wall.
-#[inline(always)]
-fn neighbour_cell(n: i64, count: usize, periodic: bool) -> Option<(usize, f64)> {
-    let count = count as i64;
-    if (0..count).contains(&n) {
-        Some((n as usize, 0.0))
-    } else if !periodic {
-        None
-    } else if n < 0 {
-        Some(((n + count) as usize, -1.0))
-    } else {
-        Some(((n - count) as usize, 1.0))
+/// The neighbour table of one axis of `count` cells (see `Simulation::wraps`).
+fn wrap_table(count: usize, periodic: bool) -> Vec<(u32, f64)> {
+    (-1..=count as i64)
+        .map(|n| {
+            if (0..count as i64).contains(&n) {
+                (n as u32, 0.0)
+            } else if !periodic {
+                (u32::MAX, 0.0)
+            } else if n < 0 {
+                ((n + count as i64) as u32, -1.0)
+            } else {
+                ((n - count as i64) as u32, 1.0)
+            }
+        })
+        .collect()
+}
+
+/// The cell lists in one flat array: cell `c` holds its bodies in
+/// `items[c·cap .. c·cap + len[c]]`. A full cell doubles every cell's
+/// capacity (bodies keep their slots), so there is no allocation per event
+/// and no pointer to follow per cell.
+#[derive(Clone, Debug)]
+struct Grid {
+    cap: usize,
+    len: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    fn new(cells: usize) -> Grid {
+        let cap = 8;
+        Grid { cap, len: vec![0; cells], items: vec![0; cells * cap] }
+    }
+
+    #[inline]
+    fn get(&self, c: usize) -> &[u32] {
+        let start = c * self.cap;
+        &self.items[start..start + self.len[c] as usize]
+    }
+
+    /// Appends body `i` to cell `c`; returns its slot.
+    fn push(&mut self, c: usize, i: u32) -> u32 {
+        let slot = self.len[c] as usize;
+        if slot == self.cap {
+            let cap = 2 * self.cap;
+            let mut items = vec![0; self.len.len() * cap];
+            for (k, &l) in self.len.iter().enumerate() {
+                let l = l as usize;
+                items[k * cap..k * cap + l].copy_from_slice(&self.items[k * self.cap..k * self.cap + l]);
+            }
+            self.items = items;
+            self.cap = cap;
+        }
+        self.items[c * self.cap + slot] = i;
+        self.len[c] += 1;
+        slot as u32
+    }
+
+    /// Removes the body in `slot` of cell `c` by moving the last one there;
+    /// returns the moved body, if any.
+    fn swap_remove(&mut self, c: usize, slot: u32) -> Option<u32> {
+        let last = self.len[c] - 1;
+        self.len[c] = last;
+        let base = c * self.cap;
+        if slot < last {
+            let moved = self.items[base + last as usize];
+            self.items[base + slot as usize] = moved;
+            Some(moved)
+        } else {
+            None
+        }
     }
 }
 
@@ -1007,6 +1112,85 @@ mod tests {
             assert!(rmax >= r * (1.0 - 1e-9), "{c}: fits {rmax}, radius {r}");
             assert!(sim.phi() > 0.4, "{c}: phi {}", sim.phi());
         }
+    }
+
+    #[test]
+    fn renumbering_in_cell_order_keeps_the_state_and_the_original_order() {
+        let params = Params { rate: 1.0, ..Params::new(Container::Torus { aspect: 1.0 }, 300) };
+        let mut sim = Simulation::new(&params, &mut ChaCha8Rng::seed_from_u64(4)).unwrap();
+        sim.step(3_000).unwrap();
+        let before = sim.state();
+        sim.reset_time_origin();
+        sim.sort_by_cell();
+        sim.predict_all();
+        assert_eq!(sim.state(), before);
+        let cells: Vec<u32> = sim.bodies.iter().map(|b| b.cell).collect();
+        assert!(cells.windows(2).all(|w| w[0] <= w[1]), "bodies not in cell order");
+        for (k, b) in sim.bodies.iter().enumerate() {
+            assert_eq!(sim.cells.get(b.cell as usize)[b.slot as usize] as usize, k);
+        }
+        // The renumbered run goes on without overlaps.
+        sim.step(3_000).unwrap();
+        let (pos, s, r) = sim.state();
+        assert!(max_radius(&sim.container, &pos, &s) >= r * (1.0 - 1e-9));
+    }
+
+    #[test]
+    fn a_full_cell_doubles_the_capacity_and_keeps_every_slot() {
+        let mut g = Grid::new(3);
+        let slots: Vec<u32> = (0..20).map(|i| g.push(1, i)).collect();
+        g.push(0, 99);
+        assert_eq!(slots, (0..20).collect::<Vec<u32>>());
+        assert_eq!(g.get(1), (0..20).collect::<Vec<u32>>().as_slice());
+        assert_eq!(g.get(0), &[99]);
+        assert_eq!(g.swap_remove(1, 3), Some(19));
+        assert_eq!(g.get(1)[3], 19);
+        assert_eq!(g.swap_remove(1, 18), None);
+        assert_eq!(g.get(1).len(), 18);
+    }
+
+    #[test]
+    fn the_calendar_pops_events_in_time_order() {
+        let mut cal = Calendar::default();
+        cal.reset(50);
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        for round in 0..4 {
+            for i in 0..50 {
+                let t: f64 = rng.random::<f64>() + round as f64;
+                cal.set(i, Event { t, ..NO_EVENT });
+            }
+        }
+        let mut last = f64::NEG_INFINITY;
+        for _ in 0..50 {
+            let i = cal.top();
+            let t = cal.ev[i].t;
+            assert!(t >= last, "{t} after {last}");
+            last = t;
+            cal.set(i, NO_EVENT);
+        }
+        assert!(cal.ev[cal.top()].t.is_infinite());
+    }
+
+    #[test]
+    fn no_collision_loop_for_a_round_off_overlap_that_already_separates() {
+        // Regression: two disks overlapping by round-off and separating a
+        // little faster than they grow were predicted to collide at once,
+        // for ever (`collide_pair` leaves such a pair alone), freezing time.
+        let params = Params {
+            rate: 1.0,
+            start: Start::Positions { positions: vec![[0.3, 0.5], [0.7, 0.5]], shrink: 0.5 },
+            ..Params::new(Container::Square, 2)
+        };
+        let mut sim = Simulation::new(&params, &mut ChaCha8Rng::seed_from_u64(0)).unwrap();
+        let r = sim.radius();
+        let sigp = 2.0 * sim.g;
+        sim.bodies[0].x = [0.5 - r * (1.0 - 1e-9), 0.5];
+        sim.bodies[1].x = [0.5 + r * (1.0 - 1e-9), 0.5];
+        sim.bodies[0].v = [-0.5 * sigp * (1.0 + 1e-12), 0.0];
+        sim.bodies[1].v = [0.5 * sigp * (1.0 + 1e-12), 0.0];
+        sim.predict(0);
+        let e = sim.cal.ev[0];
+        assert!(!(e.kind == K_PAIR && e.t <= sim.now), "immediate collision predicted: {e:?}");
     }
 
     #[test]
