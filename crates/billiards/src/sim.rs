@@ -21,8 +21,9 @@ use crate::{BilliardsError, Observer, Packing, Params, Start, StopReason};
 /// one window (see `Simulation::scheduled_growth`).
 const APPROACH: f64 = 0.25;
 
-/// Runs of at least this many disks renumber them in cell order at every
-/// window (smaller ones fit in cache anyway and keep their numbering).
+/// Runs of at least this many disks renumber them in cell order at the
+/// start and at every window (smaller ones fit in cache anyway and keep
+/// their numbering).
 const SORT_MIN_N: usize = 4096;
 
 /// The growth is slowed only once the reduced pressure exceeds this, when
@@ -421,6 +422,9 @@ impl Simulation {
             let cell = sim.cell_of(*p);
             let slot = sim.cells.push(cell, k as u32);
             sim.bodies.push(Body { x: *p, v, t: 0.0, s: sizes[k], cell: cell as u32, slot, ver: 0 });
+        }
+        if n >= SORT_MIN_N {
+            sim.sort_by_cell();
         }
         sim.normalise_velocities()?;
         sim.rebuild_calendar();
