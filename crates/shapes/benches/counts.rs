@@ -10,8 +10,8 @@
 //!   (`WHO = densest`) or parry (`WHO = parry`, a polygon or the cross with
 //!   itself) inside a function that callgrind collects alone:
 //!   `valgrind --tool=callgrind --toggle-collect='*run_batch*' counts run DIR 1 near densest`;
-//! - `counts time DIR PAIR KIND [PASSES]` prints the fastest pass in ns per
-//!   call;
+//! - `counts time DIR PAIR KIND [PASSES [parry]]` prints the fastest pass in
+//!   ns per call (of `overlaps`, or of parry);
 //! - `counts decide DIR` prints every decision on every set, both argument
 //!   orders, for diffing two builds.
 //!
@@ -118,10 +118,20 @@ fn main() {
             let shapes = shapes();
             let (i, j) = pairs()[pair];
             let poses: Vec<Pose> = raw.iter().map(|&(x, y, t)| Pose::new(x, y, t)).collect();
+            let isos: Vec<Isometry2<f64>> =
+                raw.iter().map(|&(x, y, t)| Isometry2::new(Vector2::new(x, y), t)).collect();
+            let parry = args.get(5).is_some_and(|w| w == "parry");
+            let shape = parry_shape(shapes[i].0, &shapes[i].1).filter(|_| i == j);
+            if parry && shape.is_none() {
+                return;
+            }
             let mut best = f64::INFINITY;
             for _ in 0..passes {
                 let start = std::time::Instant::now();
-                black_box(run_batch_densest(&shapes[i].1, &shapes[j].1, &poses));
+                match (&shape, parry) {
+                    (Some(shape), true) => black_box(run_batch_parry(shape, &isos)),
+                    _ => black_box(run_batch_densest(&shapes[i].1, &shapes[j].1, &poses)),
+                };
                 best = best.min(start.elapsed().as_secs_f64() * 1e9 / poses.len() as f64);
             }
             println!("{best:.1}");
