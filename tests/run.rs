@@ -22,6 +22,33 @@ fn same_seeds_give_identical_packings_whatever_the_thread_count() {
 }
 
 #[test]
+fn inverted_starts_are_identical_whatever_the_thread_count() {
+    // Quenches from copies of a lattice packing (every second turned by π)
+    // and from random starts, alternately.
+    let dir = root().join("target/test-out/inverted");
+    std::fs::create_dir_all(&dir).unwrap();
+    let shape = root().join("shapes/crescent.toml");
+    let file = dir.join("crescent_inverted.toml");
+    let text = format!(
+        "shape = {:?}\nset = {{ k = -0.8 }}\nbasis = 2\nquenches = 3\nstarts = \"alternate\"\n[main]\nmax_cycles = 150\nreexpansion = 0.0\n",
+        shape.to_str().unwrap()
+    );
+    std::fs::write(&file, text).unwrap();
+    let run = |threads: &str| {
+        let out_dir = dir.join(format!("out-{threads}"));
+        let out = Command::new(env!("CARGO_BIN_EXE_densest"))
+            .args(["run", file.to_str().unwrap(), "--seeds", "2", "--out", out_dir.to_str().unwrap()])
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(root())
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        std::fs::read(out_dir.join("best.json")).unwrap()
+    };
+    assert_eq!(run("1"), run("2"), "best.json differs between 1 and 2 threads");
+}
+
+#[test]
 fn run_writes_a_packing_that_verifies_and_a_picture() {
     let out =
         densest(&["run", "runs/octagon_N1.toml", "--seeds", "2", "--out", "target/test-out/oct1", "--json"]);

@@ -3,7 +3,7 @@
 
 use crate::shape_file::{LoadedShape, line_of, load_shape};
 use anyhow::{Result, anyhow, bail};
-use densest_asc::{FineTune, Schedule, Stage};
+use densest_asc::{FineTune, Schedule, Stage, StartKind};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -15,6 +15,7 @@ pub struct StageSpec {
     moves_per_particle: Option<usize>,
     max_cycles: Option<usize>,
     rotation_probability: Option<f64>,
+    paired_rotations: Option<bool>,
     target_acceptance: Option<f64>,
     translation: Option<f64>,
     rotation: Option<f64>,
@@ -66,6 +67,9 @@ pub struct RunFile {
     start_density: Option<f64>,
     /// Quick compressions from random starts per seed before the main search.
     quenches: Option<usize>,
+    /// How the quenches start: "random", "inverted_pairs",
+    /// "inverted_lattice" or "alternate" (see [`StartKind`]).
+    starts: Option<String>,
     /// Main-stage overrides.
     #[serde(default)]
     main: StageSpec,
@@ -130,6 +134,9 @@ fn apply_stage(stage: &mut Stage, spec: &StageSpec, file: &str, table: &str) -> 
     }
     if let Some(v) = spec.rotation_probability {
         stage.rotation_probability = prob(v, "rotation_probability")?;
+    }
+    if let Some(v) = spec.paired_rotations {
+        stage.paired_rotations = v;
     }
     if let Some(v) = spec.target_acceptance {
         stage.target_acceptance = prob(v, "target_acceptance")?;
@@ -229,6 +236,17 @@ pub fn load_run(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
             bail!("{name}: quenches = 0: must be at least 1");
         }
         schedule.quenches = q;
+    }
+    if let Some(a) = &run.starts {
+        schedule.starts = match a.as_str() {
+            "random" => StartKind::Random,
+            "inverted_pairs" => StartKind::InvertedPairs,
+            "inverted_lattice" => StartKind::InvertedLattice,
+            "alternate" => StartKind::Alternate,
+            other => bail!(
+                "{name}: starts = \"{other}\": must be \"random\", \"inverted_pairs\", \"inverted_lattice\" or \"alternate\""
+            ),
+        };
     }
     let basis = run.basis.unwrap_or(DEFAULT_BASIS);
     let seeds = run.seeds.unwrap_or(DEFAULT_SEEDS);

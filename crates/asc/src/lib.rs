@@ -17,13 +17,13 @@
 //!
 //! # Example
 //! ```
-//! use densest_asc::{random_start, search, Schedule, Silent, Stage};
+//! use densest_asc::{random_start, search, Schedule, Silent, Stage, StartKind};
 //! use densest_shapes::families;
 //! use rand::SeedableRng;
 //! let square = families::fat_cross(1.0).unwrap();
 //! let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
 //! let start = random_start(&square, 1, 0.3, &mut rng);
-//! let schedule = Schedule { quenches: 1, main: Stage { max_cycles: 300, ..Stage::default() }, fine_tune: None, polish: None };
+//! let schedule = Schedule { quenches: 1, starts: StartKind::Random, main: Stage { max_cycles: 300, ..Stage::default() }, fine_tune: None, polish: None };
 //! let out = search(&square, start, &schedule, &mut rng, &mut Silent);
 //! assert!(out.phi > 0.9); // squares tile the plane
 //! ```
@@ -41,4 +41,4 @@ pub use search::{
     Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, Silent, Stage, search,
     search_from_random,
 };
-pub use start::random_start;
+pub use start::{StartKind, inverted_copies, random_start, random_start_with};

@@ -553,7 +553,7 @@ mod tests {
     fn search_then_polish(shape: &Shape, n: usize, seed: u64, cycles: usize) -> (f64, f64) {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let main = Stage { max_cycles: cycles, moves_per_particle: 50, ..Stage::default() };
-        let schedule = Schedule { quenches: 1, main, fine_tune: None, polish: None };
+        let schedule = Schedule { quenches: 1, main, fine_tune: None, polish: None, ..Schedule::default() };
         let out = search_from_random(shape, n, 0.2, &schedule, &mut rng, &mut Silent);
         let p = polish(shape, &out.best, &Polish::default(), |_| true);
         assert!(!Neighbourhood::new(&p.packing, shape.circumradius()).any_overlap(shape));

@@ -8,7 +8,7 @@
 use crate::moves::{MoveSizes, StrainStep};
 use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE};
 use crate::polish::{Polish, polish};
-use crate::start::random_start;
+use crate::start::{StartKind, inverted_copies, random_start_with};
 use densest_shapes::{Shape, Vec2};
 use nalgebra::Matrix2;
 use rand::Rng;
@@ -22,6 +22,12 @@ pub struct Stage {
     pub max_cycles: usize,
     /// Probability that a trial movement is a rotation (else a translation).
     pub rotation_probability: f64,
+    /// Rotate particles in pairs `(0, 1), (2, 3), …`: a trial rotation of
+    /// one turns its partner by the same angle (both about their own
+    /// centroids), so pairs started inverted ([`StartKind::InvertedPairs`])
+    /// stay inverted and the stage searches double lattices only. Quenches
+    /// from inverted starts ([`StartKind`]) always rotate in pairs.
+    pub paired_rotations: bool,
     /// Acceptance rate the movement sizes are steered towards.
     pub target_acceptance: f64,
     /// Initial maximum translation, in units of the circumradius.
@@ -52,6 +58,7 @@ impl Default for Stage {
             moves_per_particle: 100,
             max_cycles: 20_000,
             rotation_probability: 0.5,
+            paired_rotations: false,
             target_acceptance: 0.4,
             translation: 0.2,
             rotation: 0.3,
@@ -74,6 +81,8 @@ pub struct Schedule {
     /// its first stall) before the main search continues from the densest;
     /// only used by [`search_from_random`].
     pub quenches: usize,
+    /// How the quenches' starts are made (only used by [`search_from_random`]).
+    pub starts: StartKind,
     /// The main compression.
     pub main: Stage,
     /// Fine-tuning from the best packing (convex shapes only; `None` skips it).
@@ -88,6 +97,7 @@ impl Default for Schedule {
     fn default() -> Schedule {
         Schedule {
             quenches: 8,
+            starts: StartKind::Random,
             main: Stage::default(),
             fine_tune: Some(FineTune::default()),
             polish: Some(Polish::default()),
@@ -216,16 +226,44 @@ pub fn search_from_random<R: Rng>(
     observer: &mut impl Observer,
 ) -> Outcome {
     let quench = Stage { reexpansion: 0.0, ..schedule.main.clone() };
+    let paired_quench = Stage { paired_rotations: true, ..quench.clone() };
     let (mut cycles, mut trial_moves) = (0, 0);
     let mut best: Option<Search<'_>> = None;
-    for _ in 0..schedule.quenches.max(1) {
-        let mut state = Search::new(shape, random_start(shape, n, start_density, rng));
+    for q in 0..schedule.quenches.max(1) {
+        let kind = schedule.starts.for_start(q);
+        let start = if kind == StartKind::InvertedLattice && n >= 2 {
+            // The one-particle quench that the copies are made of.
+            let mut single =
+                Search::new(shape, random_start_with(shape, 1, start_density, StartKind::Random, rng));
+            single.cycles = cycles;
+            single.trial_moves = trial_moves;
+            if let Some(b) = &best {
+                single.best_phi_all = b.best_phi_all;
+            }
+            let stopped = single.run_stage(&quench, Phase::Quench, schedule.polish.as_ref(), rng, observer);
+            cycles = single.cycles;
+            trial_moves = single.trial_moves;
+            if stopped {
+                let mut b = best.unwrap_or_else(|| {
+                    Search::new(shape, random_start_with(shape, n, start_density, StartKind::Random, rng))
+                });
+                b.cycles = cycles;
+                b.trial_moves = trial_moves;
+                return b.outcome(true);
+            }
+            inverted_copies(shape, &single.best, n, (q / 2) % 2)
+        } else {
+            random_start_with(shape, n, start_density, kind, rng)
+        };
+        let paired = matches!(kind, StartKind::InvertedPairs | StartKind::InvertedLattice);
+        let mut state = Search::new(shape, start);
+        let stage = if paired { &paired_quench } else { &quench };
         state.cycles = cycles;
         state.trial_moves = trial_moves;
         if let Some(b) = &best {
             state.best_phi_all = b.best_phi_all;
         }
-        let stopped = state.run_stage(&quench, Phase::Quench, schedule.polish.as_ref(), rng, observer);
+        let stopped = state.run_stage(stage, Phase::Quench, schedule.polish.as_ref(), rng, observer);
         cycles = state.cycles;
         trial_moves = state.trial_moves;
         let better = best.as_ref().is_none_or(|b| state.best_phi > b.best_phi);
@@ -438,7 +476,12 @@ impl<'a> Search<'a> {
                 let rotate = rng.random::<f64>() < stage.rotation_probability;
                 let p = self.near.position(i);
                 let (c, s) = self.near.rotation(i);
-                if rotate {
+                let partner = i ^ 1;
+                if rotate && stage.paired_rotations && partner < n {
+                    let dtheta = sizes.rotation * (2.0 * rng.random::<f64>() - 1.0);
+                    let ok = self.rotate_pair(i, partner, dtheta);
+                    sizes.record_rotation(ok);
+                } else if rotate {
                     let dtheta = sizes.rotation * (2.0 * rng.random::<f64>() - 1.0);
                     let angle = self.packing.angle[i] + dtheta;
                     let (s2, c2) = angle.sin_cos();
@@ -464,6 +507,29 @@ impl<'a> Search<'a> {
             }
         }
         sizes.adapt(stage.target_acceptance);
+    }
+
+    /// Turns particles `i` and `j` by `dtheta` each if that creates no
+    /// overlap (between them, with the others or with any image); returns
+    /// whether it was kept.
+    fn rotate_pair(&mut self, i: usize, j: usize, dtheta: f64) -> bool {
+        let (pi, pj) = (self.near.position(i), self.near.position(j));
+        let (ci, si) = self.near.rotation(i);
+        let (ai, aj) = (self.packing.angle[i] + dtheta, self.packing.angle[j] + dtheta);
+        let (si2, ci2) = ai.sin_cos();
+        let (sj2, cj2) = aj.sin_cos();
+        if self.near.particle_overlaps(self.shape, i, pi, ci2, si2) {
+            return false;
+        }
+        self.near.set_particle(i, pi, ci2, si2);
+        if self.near.particle_overlaps(self.shape, j, pj, cj2, sj2) {
+            self.near.set_particle(i, pi, ci, si);
+            return false;
+        }
+        self.near.set_particle(j, pj, cj2, sj2);
+        self.packing.angle[i] = ai.rem_euclid(std::f64::consts::TAU);
+        self.packing.angle[j] = aj.rem_euclid(std::f64::consts::TAU);
+        true
     }
 
     fn strain<R: Rng>(&mut self, strain: &mut StrainStep, rng: &mut R) {
