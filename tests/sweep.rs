@@ -9,8 +9,9 @@ use std::time::{Duration, Instant, SystemTime};
 const SWEEP: &str = "runs/sweep_ci_fat_cross.toml";
 const POINTS: [&str; 4] = ["w0.2_N1", "w0.3_N1", "w0.4_N1", "w0.5_N1"];
 
+/// A new, empty directory of this test process (test runs may overlap).
 fn fresh_dir(name: &str) -> PathBuf {
-    let dir = root().join("target/test-sweeps").join(name);
+    let dir = root().join("target/test-sweeps").join(std::process::id().to_string()).join(name);
     let _ = std::fs::remove_dir_all(&dir);
     dir
 }
