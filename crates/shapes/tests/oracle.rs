@@ -628,12 +628,15 @@ fn separated(
     }
     let (pa, pb) = (outer_points(a, a_sp), outer_points(b, b_sp));
     let base = d.y.atan2(d.x);
-    [0.0f64, 0.35, -0.35, 0.7, -0.7].iter().any(|&turn| {
-        let u = unit(base + turn);
-        let hi_a = pa.iter().map(|c| u.x * c.x + u.y * c.y).fold(f64::NEG_INFINITY, f64::max);
-        let lo_b = pb.iter().map(|c| u.x * c.x + u.y * c.y).fold(f64::INFINITY, f64::min);
-        lo_b - hi_a > 1e-13 * scale
-    })
+    [0.0f64, 0.35, -0.35, 0.7, -0.7].iter().any(|&turn| apart_along(&pa, &pb, unit(base + turn), scale))
+}
+
+/// Whether every point of `pa` projects onto `u` strictly below every point
+/// of `pb` (by more than 1e-13 of `scale`).
+fn apart_along(pa: &[Coord<f64>], pb: &[Coord<f64>], u: Vec2, scale: f64) -> bool {
+    let hi_a = pa.iter().map(|c| u.x * c.x + u.y * c.y).fold(f64::NEG_INFINITY, f64::max);
+    let lo_b = pb.iter().map(|c| u.x * c.x + u.y * c.y).fold(f64::INFINITY, f64::min);
+    lo_b - hi_a > 1e-13 * scale
 }
 
 /// The projection certificate of [`separated`] tried on the normal of every
@@ -651,11 +654,7 @@ fn separated_by_edge_normal(
     let in_rect = |c: Coord<f64>, r: &geo::Rect<f64>| {
         c.x >= r.min().x && c.x <= r.max().x && c.y >= r.min().y && c.y <= r.max().y
     };
-    let gap_along = |u: Vec2| {
-        let hi_a = pa.iter().map(|c| u.x * c.x + u.y * c.y).fold(f64::NEG_INFINITY, f64::max);
-        let lo_b = pb.iter().map(|c| u.x * c.x + u.y * c.y).fold(f64::INFINITY, f64::min);
-        lo_b - hi_a > 1e-13 * scale
-    };
+    let gap_along = |u: Vec2| apart_along(&pa, &pb, u, scale);
     // Outward normal of a counter-clockwise edge is (dy, -dx); for `a` it
     // points towards `b`, for `b` away from `a`.
     let try_edges = |p: &Polygon<f64>, r: &geo::Rect<f64>, sign: f64| {
