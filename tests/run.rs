@@ -70,6 +70,42 @@ fn run_writes_a_packing_that_verifies_and_a_picture() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["ok"], true);
     assert_eq!(v["overlapping_pairs"], 0);
+    // A jammed lattice packing touches at least three pairs of neighbours.
+    assert!(v["contacts"].as_u64().unwrap() >= 3, "{v}");
+    assert!(v["min_gap"].is_null(), "every pair within reach of the optimum touches: {v}");
+}
+
+#[test]
+fn verify_counts_no_contacts_in_an_expanded_packing() {
+    let path = root().join("runs/bench/octagon_N4_jammed.json");
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    // Scale the cell and the positions by 1 %: every contact opens.
+    scale_packing(&mut v, 1.01);
+    let dir = root().join("target/test-out/expanded");
+    std::fs::create_dir_all(&dir).unwrap();
+    let expanded = dir.join("octagon_N4.json");
+    std::fs::write(&expanded, serde_json::to_vec(&v).unwrap()).unwrap();
+    let out = densest(&["verify", expanded.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // φ is stated for the unscaled cell, so the recomputed one differs.
+    assert_eq!(v["overlapping_pairs"], 0, "{v}");
+    assert_eq!(v["contacts"], 0, "{v}");
+    let gap = v["min_gap"].as_f64().unwrap();
+    assert!(gap > 1e-3 && gap < 0.1, "{v}");
+}
+
+/// Multiplies a packing file's lattice and positions by `factor`.
+fn scale_packing(v: &mut serde_json::Value, factor: f64) {
+    for row in v["lattice"].as_array_mut().unwrap() {
+        for x in row.as_array_mut().unwrap() {
+            *x = serde_json::json!(x.as_f64().unwrap() * factor);
+        }
+    }
+    for p in v["particles"].as_array_mut().unwrap() {
+        for k in ["x", "y"] {
+            p[k] = serde_json::json!(p[k].as_f64().unwrap() * factor);
+        }
+    }
 }
 
 #[test]
@@ -97,16 +133,7 @@ fn verify_catches_an_overlapping_packing() {
     let path = root().join("target/test-out/pent/best.json");
     let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
     // Shrink the cell by 1%: the jammed packing must now overlap.
-    for row in v["lattice"].as_array_mut().unwrap() {
-        for x in row.as_array_mut().unwrap() {
-            *x = serde_json::json!(x.as_f64().unwrap() * 0.99);
-        }
-    }
-    for p in v["particles"].as_array_mut().unwrap() {
-        for k in ["x", "y"] {
-            p[k] = serde_json::json!(p[k].as_f64().unwrap() * 0.99);
-        }
-    }
+    scale_packing(&mut v, 0.99);
     let bad = root().join("target/test-out/pent/shrunk.json");
     std::fs::write(&bad, serde_json::to_vec(&v).unwrap()).unwrap();
     let out = densest(&["verify", "target/test-out/pent/shrunk.json"]);

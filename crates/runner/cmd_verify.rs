@@ -1,5 +1,6 @@
 //! `densest verify PACKING.json`: re-checks a packing file with the exact
-//! predicate, recomputes φ and measures the smallest gap.
+//! predicate, recomputes φ, counts the contacts and measures the smallest
+//! gap between the pairs that do not touch.
 
 use crate::packing_file::read;
 use anyhow::Result;
@@ -26,6 +27,11 @@ pub struct VerifyArgs {
 /// re-check allows twice as much.
 pub const VERIFY_TOLERANCE: f64 = 2.0 * CONTACT_TOLERANCE;
 
+/// Pairs whose boundaries come within this fraction of the circumradius are
+/// counted as contacts: far above the ~1e-12 to which the polishing stage
+/// closes contacts, far below any gap a packing leaves open on purpose.
+pub const CONTACT_GAP: f64 = 1e-9;
+
 /// What a verification found.
 #[derive(Debug, Clone, Copy)]
 pub struct Verdict {
@@ -35,7 +41,10 @@ pub struct Verdict {
     pub overlapping_pairs: usize,
     /// Pairs within reach that were checked.
     pub pairs_checked: usize,
-    /// Smallest boundary-to-boundary distance between non-overlapping pairs.
+    /// Pairs in contact: boundaries within [`CONTACT_GAP`] circumradii.
+    pub contacts: usize,
+    /// Smallest boundary-to-boundary distance between the other pairs
+    /// (infinite when every pair within reach touches).
     pub min_gap: f64,
 }
 
@@ -46,14 +55,21 @@ pub fn verify(shape: &densest_shapes::Shape, packing: &densest_asc::Packing) -> 
         phi: packing.density(shape.area()),
         overlapping_pairs: 0,
         pairs_checked: 0,
+        contacts: 0,
         min_gap: f64::INFINITY,
     };
+    let contact_gap = CONTACT_GAP * shape.circumradius();
     near.for_each_pair(|_, _, pose| {
         v.pairs_checked += 1;
         if overlaps_within(shape, shape, &pose, VERIFY_TOLERANCE) {
             v.overlapping_pairs += 1;
         } else {
-            v.min_gap = v.min_gap.min(gap(shape, shape, &pose));
+            let g = gap(shape, shape, &pose);
+            if g <= contact_gap {
+                v.contacts += 1;
+            } else {
+                v.min_gap = v.min_gap.min(g);
+            }
         }
     });
     v
@@ -72,7 +88,7 @@ pub fn run(args: VerifyArgs) -> Result<ExitCode> {
     if args.json {
         let out = serde_json::json!({
             "ok": ok, "phi": v.phi, "phi_stated": file.phi, "overlapping_pairs": v.overlapping_pairs,
-            "pairs_checked": v.pairs_checked, "min_gap": if v.min_gap.is_finite() { Some(v.min_gap) } else { None },
+            "pairs_checked": v.pairs_checked, "contacts": v.contacts, "min_gap": if v.min_gap.is_finite() { Some(v.min_gap) } else { None },
             "area": shape.area(), "area_stated": file.shape.area, "basis": packing.len(),
         });
         println!("{}", serde_json::to_string(&out)?);
@@ -88,7 +104,12 @@ pub fn run(args: VerifyArgs) -> Result<ExitCode> {
         );
         println!("  pairs checked       {}", v.pairs_checked);
         println!("  overlapping pairs   {}", v.overlapping_pairs);
-        println!("  smallest gap        {:.3e}", v.min_gap);
+        println!("  contacts            {} (boundaries within {CONTACT_GAP:e} circumradii)", v.contacts);
+        if v.min_gap.is_finite() {
+            println!("  smallest other gap  {:.3e}", v.min_gap);
+        } else {
+            println!("  smallest other gap  none (every pair within reach touches)");
+        }
         println!("  {}", if ok { "OK" } else { "FAILED" });
     }
     Ok(if ok { ExitCode::SUCCESS } else { ExitCode::from(1) })

@@ -42,7 +42,7 @@ enum Command {
     Sweep(cmd_sweep::SweepArgs),
     /// Run reference cases and compare with tabulated densities.
     Check(cmd_check::CheckArgs),
-    /// Re-check a packing file: overlaps, φ, smallest gap.
+    /// Re-check a packing file: overlaps, φ, contacts, smallest other gap.
     Verify(cmd_verify::VerifyArgs),
     /// Write a packing file as GSD (HOOMD schema) for OVITO and HOOMD-blue.
     Convert(cmd_convert::ConvertArgs),
