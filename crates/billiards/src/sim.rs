@@ -8,6 +8,14 @@
 //! trajectory counter (`ver`, bumped whenever the partner's velocity
 //! changes); an event whose partner has changed course since it was
 //! predicted is invalid, and is re-predicted for its owner when it comes up.
+//!
+//! Candidate partners come from neighbour lists with a skin: every body
+//! has an anchor (its centre when the list was built) and a reach (its
+//! radius then plus a skin); two bodies are neighbours when their reach
+//! disks overlap, and a body's own event list includes the moment it would
+//! leave its reach disk (an escape), when its list is rebuilt from the
+//! grid of anchor cells. Non-neighbours cannot touch while both stay
+//! inside their reach disks.
 
 use std::f64::consts::PI;
 
@@ -20,6 +28,16 @@ use crate::{BilliardsError, Observer, Packing, Params, Start, StopReason};
 /// Fraction of the estimated distance to jamming the radius may grow by in
 /// one window (see `Simulation::scheduled_growth`).
 const APPROACH: f64 = 0.25;
+
+/// Skin of the neighbour lists, in units of the largest radius the disks
+/// can reach: a body's reach is its radius plus this much (scaled by its
+/// size factor) when its list is built.
+const SKIN: f64 = 0.2;
+
+/// Bits of a neighbour entry (or pair event) that hold the body index; the
+/// bits above hold the image code (see `Simulation::shifts`).
+const INDEX_BITS: u32 = 28;
+const INDEX_MASK: u32 = (1 << INDEX_BITS) - 1;
 
 /// Runs of at least this many disks renumber them in cell order at the
 /// start and at every window (smaller ones fit in cache anyway and keep
@@ -47,23 +65,26 @@ pub(crate) struct Body {
     pub t: f64,
     /// Size factor: radius is `s · R(t)`.
     pub s: f64,
-    /// Index of the grid cell holding the centre.
+    /// Index of the grid cell holding the anchor.
     cell: u32,
     /// Position of the body in its cell's list.
     slot: u32,
-    /// Trajectory counter.
+    /// Trajectory counter: bumped when the velocity changes or the centre
+    /// jumps by a lattice vector.
     ver: u32,
 }
 
 const K_PAIR: u8 = 0;
 const K_WALL: u8 = 1;
 const K_CIRCLE: u8 = 2;
-const K_CELL: u8 = 3;
+const K_ESCAPE: u8 = 3;
 
 /// The next event of one body.
 #[derive(Clone, Copy, Debug)]
 struct Event {
     t: f64,
+    /// Pair: partner index and image code (as in a neighbour entry);
+    /// wall: its index.
     other: u32,
     ver: u32,
     kind: u8,
@@ -75,15 +96,23 @@ const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, kind: K_PAIR
 /// body is in it exactly once and its key is changed in place.
 #[derive(Clone, Debug, Default)]
 struct Calendar {
-    /// (event time, body), heap-ordered by time.
+    /// (event time, body), heap-ordered by time, followed by
+    /// [`HEAP_PADDING`] entries at infinity so that every inner node has
+    /// four children in the array (they never move: nothing is later).
     heap: Vec<(f64, u32)>,
+    /// Number of bodies (heap entries before the padding).
+    len: usize,
     pos: Vec<u32>,
     ev: Vec<Event>,
 }
 
+/// Infinite entries after the heap proper (see `Calendar::heap`).
+const HEAP_PADDING: usize = 4;
+
 impl Calendar {
     fn reset(&mut self, n: usize) {
-        self.heap = (0..n as u32).map(|i| (f64::INFINITY, i)).collect();
+        self.heap = (0..(n + HEAP_PADDING) as u32).map(|i| (f64::INFINITY, i)).collect();
+        self.len = n;
         self.pos = (0..n as u32).collect();
         self.ev = vec![NO_EVENT; n];
     }
@@ -107,20 +136,16 @@ impl Calendar {
                 k = p;
             }
         } else {
-            let n = self.heap.len();
             loop {
                 let first = 4 * k + 1;
-                if first >= n {
+                if first >= self.len {
                     break;
                 }
-                let mut c = first;
-                let mut ct = self.heap[first].0;
-                for (q, h) in self.heap[first + 1..n.min(first + 4)].iter().enumerate() {
-                    if h.0 < ct {
-                        ct = h.0;
-                        c = first + 1 + q;
-                    }
-                }
+                // The earliest of the four children (the first on ties).
+                let kids = &self.heap[first..first + 4];
+                let (a, ta) = if kids[1].0 < kids[0].0 { (1, kids[1].0) } else { (0, kids[0].0) };
+                let (b, tb) = if kids[3].0 < kids[2].0 { (3, kids[3].0) } else { (2, kids[2].0) };
+                let (c, ct) = if tb < ta { (first + b, tb) } else { (first + a, ta) };
                 if ct >= t {
                     break;
                 }
@@ -177,6 +202,28 @@ fn pair_time(a: f64, b: f64, c: f64) -> Option<f64> {
     }
 }
 
+/// First time `u ≥ 0` at which a point at `p` moving with velocity `v`
+/// reaches distance `room − g u` from the origin (from inside).
+#[inline]
+fn exit_time(p: [f64; 2], v: [f64; 2], room: f64, g: f64) -> Option<f64> {
+    let c = p[0] * p[0] + p[1] * p[1] - room * room;
+    let b = p[0] * v[0] + p[1] * v[1] + room * g;
+    let a = v[0] * v[0] + v[1] * v[1] - g * g;
+    if b > 0.0 {
+        if c >= 0.0 {
+            Some(0.0)
+        } else {
+            let disc = (b * b - a * c).max(0.0);
+            Some(-c / (b + disc.sqrt()))
+        }
+    } else if a > 0.0 {
+        let disc = (b * b - a * c).max(0.0);
+        Some(((-b + disc.sqrt()) / a).max(0.0))
+    } else {
+        None
+    }
+}
+
 /// An event-driven simulation of growing disks.
 #[derive(Clone, Debug)]
 pub struct Simulation {
@@ -184,18 +231,31 @@ pub struct Simulation {
     pub(crate) frame: Frame,
     inv: [[f64; 2]; 2],
     m: [usize; 2],
-    inv_m: [f64; 2],
     walls: Vec<Wall>,
     circle: Option<f64>,
     pub(crate) bodies: Vec<Body>,
     /// Original index (as given or drawn) of each body: large runs renumber
     /// the bodies in cell order for memory locality.
     ids: Vec<u32>,
+    /// The bodies by the cell of their anchor.
     cells: Grid,
     /// Per axis, for cell coordinate `c` of a body, entries `c .. c + 3` give
     /// the neighbour cells `c − 1, c, c + 1`: (index along the axis, image
-    /// shift in periods), index `u32::MAX` past a hard wall.
-    wraps: [Vec<(u32, f64)>; 2],
+    /// shift in periods + 1), index `u32::MAX` past a hard wall.
+    wraps: [Vec<(u32, u32)>; 2],
+    /// Lattice vector of each image code `(s0 + 1) + 3 (s1 + 1)`, `s0, s1 ∈ {−1, 0, 1}`
+    /// periods along the two frame directions (codes 9–15 unused, so that
+    /// any code field indexes it).
+    shifts: [[f64; 2]; 16],
+    /// Per body: its neighbours, each `j | code << INDEX_BITS`, where body
+    /// `j`'s image shifted by `shifts[code]` is the one near this body.
+    neighbours: Grid,
+    /// Per body: centre when its neighbour list was built.
+    anchors: Vec<[f64; 2]>,
+    /// Per body: radius of its reach disk about the anchor.
+    reach: Vec<f64>,
+    /// Skin added to the base radius in a reach (times the size factor).
+    skin: f64,
     cal: Calendar,
     now: f64,
     r0: f64,
@@ -370,23 +430,35 @@ impl Simulation {
             }
         };
 
+        // The skin, kept small enough that reaches stay below half a period.
+        let skin = (SKIN * r_ub).min(0.5 * (0.25 * narrow / s_max - r_ub));
+        let reach_cutoff = 2.0 * s_max * (r_ub + skin) * (1.0 + 1e-9);
         let m = [
-            ((frame.width(0) / cutoff).floor() as usize).clamp(1, 1 << 15),
-            ((frame.width(1) / cutoff).floor() as usize).clamp(1, 1 << 15),
+            ((frame.width(0) / reach_cutoff).floor() as usize).clamp(1, 1 << 15),
+            ((frame.width(1) / reach_cutoff).floor() as usize).clamp(1, 1 << 15),
         ];
+        let [a0, a1] = frame.basis;
+        let shifts: [[f64; 2]; 16] = std::array::from_fn(|code| {
+            let (s0, s1) = ((code % 3) as f64 - 1.0, (code / 3) as f64 - 1.0);
+            if code < 9 { [s0 * a0[0] + s1 * a1[0], s0 * a0[1] + s1 * a1[1]] } else { [0.0; 2] }
+        });
         let inv = frame.inverse();
         let mut sim = Simulation {
             container,
             frame,
             inv,
             m,
-            inv_m: [1.0 / m[0] as f64, 1.0 / m[1] as f64],
             walls: container.walls(),
             circle: container.circle_radius(),
             bodies: Vec::with_capacity(n),
             ids: (0..n as u32).collect(),
-            cells: Grid::new(m[0] * m[1]),
+            cells: Grid::new(m[0] * m[1], 8),
             wraps: [wrap_table(m[0], frame.periodic[0]), wrap_table(m[1], frame.periodic[1])],
+            shifts,
+            neighbours: Grid::new(n, 16),
+            anchors: vec![[0.0; 2]; n],
+            reach: vec![0.0; n],
+            skin,
             cal: Calendar::default(),
             now: 0.0,
             r0,
@@ -419,15 +491,10 @@ impl Simulation {
                 (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
             };
             let v = [normal(), normal()];
-            let cell = sim.cell_of(*p);
-            let slot = sim.cells.push(cell, k as u32);
-            sim.bodies.push(Body { x: *p, v, t: 0.0, s: sizes[k], cell: cell as u32, slot, ver: 0 });
-        }
-        if n >= SORT_MIN_N {
-            sim.sort_by_cell();
+            sim.bodies.push(Body { x: *p, v, t: 0.0, s: sizes[k], cell: 0, slot: 0, ver: 0 });
         }
         sim.normalise_velocities()?;
-        sim.rebuild_calendar();
+        sim.restart();
         Ok(sim)
     }
 
@@ -514,10 +581,109 @@ impl Simulation {
         Ok(ms)
     }
 
-    /// Moves the time origin to now and predicts every body afresh.
-    fn rebuild_calendar(&mut self) {
+    /// Moves the time origin to now, re-anchors every body (renumbering
+    /// large runs in cell order) and predicts every body afresh.
+    fn restart(&mut self) {
         self.reset_time_origin();
+        self.anchor_all(self.bodies.len() >= SORT_MIN_N);
         self.predict_all();
+    }
+
+    /// At a time origin: wraps every centre into the frame, anchors every
+    /// body at its centre (optionally renumbering the bodies in cell order
+    /// first), and rebuilds the cell grid and every neighbour list.
+    fn anchor_all(&mut self, sort: bool) {
+        let n = self.bodies.len();
+        for k in 0..n {
+            let x = self.frame.wrap(self.bodies[k].x);
+            self.bodies[k].x = x;
+            self.bodies[k].cell = self.cell_of(x) as u32;
+        }
+        if sort {
+            self.sort_by_cell();
+        }
+        self.cells = Grid::new(self.m[0] * self.m[1], self.cells.cap);
+        self.neighbours = Grid::new(n, self.neighbours.cap);
+        let r = self.radius();
+        for k in 0..n {
+            let b = &mut self.bodies[k];
+            b.slot = self.cells.push(b.cell as usize, k as u32);
+            self.anchors[k] = b.x;
+            self.reach[k] = b.s * (r + self.skin);
+        }
+        for k in 0..n {
+            self.collect_neighbours(k, false);
+        }
+    }
+
+    /// Fills body `i`'s neighbour list from the anchors in the 3 × 3 cells
+    /// about its own; with `both`, also adds `i` to each neighbour's list.
+    fn collect_neighbours(&mut self, i: usize, both: bool) {
+        let mx = self.m[0];
+        let ci = self.bodies[i].cell as usize;
+        let (cx, cy) = (ci % mx, ci / mx);
+        let a = self.anchors[i];
+        let ri = self.reach[i];
+        for &(ny, oy) in &self.wraps[1][cy..cy + 3] {
+            if ny == u32::MAX {
+                continue;
+            }
+            for &(nx, ox) in &self.wraps[0][cx..cx + 3] {
+                if nx == u32::MAX {
+                    continue;
+                }
+                let code = ox + 3 * oy;
+                let sh = self.shifts[code as usize];
+                let (o0, o1) = (sh[0] - a[0], sh[1] - a[1]);
+                for &j in self.cells.get(ny as usize * mx + nx as usize) {
+                    if j as usize == i {
+                        continue;
+                    }
+                    let aj = self.anchors[j as usize];
+                    let (d0, d1) = (aj[0] + o0, aj[1] + o1);
+                    let sum = ri + self.reach[j as usize];
+                    if d0 * d0 + d1 * d1 < sum * sum {
+                        self.neighbours.push(i, j | code << INDEX_BITS);
+                        if both {
+                            self.neighbours.push(j as usize, i as u32 | (8 - code) << INDEX_BITS);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Body `i` has reached the edge of its reach disk: takes it out of its
+    /// neighbours' lists, wraps its centre into the frame (a jump by a
+    /// lattice vector bumps its trajectory counter), anchors it at its centre
+    /// and collects its neighbours afresh.
+    fn escape(&mut self, i: usize) {
+        self.advance(i);
+        for k in 0..self.neighbours.get(i).len() {
+            let j = (self.neighbours.get(i)[k] & INDEX_MASK) as usize;
+            self.neighbours.remove_index(j, i as u32);
+        }
+        self.neighbours.clear(i);
+        let x = self.bodies[i].x;
+        let w = self.frame.wrap(x);
+        if w != x {
+            self.bodies[i].x = w;
+            self.bodies[i].ver = self.bodies[i].ver.wrapping_add(1);
+        }
+        let old = self.bodies[i].cell as usize;
+        let new = self.cell_of(w);
+        if new != old {
+            let slot = self.bodies[i].slot;
+            if let Some(moved) = self.cells.swap_remove(old, slot) {
+                self.bodies[moved as usize].slot = slot;
+            }
+            let b = &mut self.bodies[i];
+            b.slot = self.cells.push(new, i as u32);
+            b.cell = new as u32;
+        }
+        self.anchors[i] = w;
+        self.reach[i] = self.bodies[i].s * (self.radius() + self.skin);
+        self.collect_neighbours(i, true);
     }
 
     /// Moves every body and the time origin to now.
@@ -531,7 +697,8 @@ impl Simulation {
         }
     }
 
-    /// Predicts every body afresh into an empty calendar.
+    /// Predicts every body afresh into an empty calendar (at a time origin,
+    /// with fresh anchors).
     fn predict_all(&mut self) {
         self.cal.reset(self.bodies.len());
         for i in 0..self.bodies.len() {
@@ -557,56 +724,37 @@ impl Simulation {
         let mut best_other = 0u32;
         let mut best_ver = 0u32;
 
-        let mx = self.m[0];
-        let cx = bi.cell as usize % mx;
-        let cy = bi.cell as usize / mx;
-        let [a0, a1] = self.frame.basis;
-        for &(ny, sy) in &self.wraps[1][cy..cy + 3] {
-            if ny == u32::MAX {
+        for &entry in self.neighbours.get(i) {
+            let j = (entry & INDEX_MASK) as usize;
+            let sh = &self.shifts[(entry >> INDEX_BITS) as usize];
+            let bj = &self.bodies[j];
+            let dtj = now - bj.t;
+            let w0 = bj.v[0] - bi.v[0];
+            let w1 = bj.v[1] - bi.v[1];
+            let d0 = bj.x[0] + bj.v[0] * dtj + (sh[0] - bi.x[0]);
+            let d1 = bj.x[1] + bj.v[1] * dtj + (sh[1] - bi.x[1]);
+            let ss = bi.s + bj.s;
+            let sig = ss * r_now;
+            let sigp = ss * g;
+            let b = d0 * w0 + d1 * w1 - sig * sigp;
+            let a = w0 * w0 + w1 * w1 - sigp * sigp;
+            if b >= 0.0 && a >= 0.0 {
                 continue;
             }
-            for &(nx, sx) in &self.wraps[0][cx..cx + 3] {
-                if nx == u32::MAX {
-                    continue;
-                }
-                let shift = [sx * a0[0] + sy * a1[0], sx * a0[1] + sy * a1[1]];
-                let ox0 = shift[0] - bi.x[0];
-                let ox1 = shift[1] - bi.x[1];
-                for &j in self.cells.get(ny as usize * mx + nx as usize) {
-                    if j as usize == i {
-                        continue;
-                    }
-                    let bj = &self.bodies[j as usize];
-                    let dtj = now - bj.t;
-                    let w0 = bj.v[0] - bi.v[0];
-                    let w1 = bj.v[1] - bi.v[1];
-                    let d0 = bj.x[0] + bj.v[0] * dtj + ox0;
-                    let d1 = bj.x[1] + bj.v[1] * dtj + ox1;
-                    let ss = bi.s + bj.s;
-                    let sig = ss * r_now;
-                    let sigp = ss * g;
-                    let b = d0 * w0 + d1 * w1 - sig * sigp;
-                    let a = w0 * w0 + w1 * w1 - sigp * sigp;
-                    if b >= 0.0 && a >= 0.0 {
-                        continue;
-                    }
-                    let c = d0 * d0 + d1 * d1 - sig * sig;
-                    // Overlapping by round-off but already separating faster
-                    // than the growth (normal speed ≥ σ'): no collision now or
-                    // later (`collide_pair` would leave them alone, and a
-                    // collision at once would repeat for ever).
-                    if c <= 0.0 && b + sig * sigp >= (c + sig * sig).max(0.0).sqrt() * sigp {
-                        continue;
-                    }
-                    if let Some(u) = pair_time(a, b, c) {
-                        let t = now + u;
-                        if t < best_t {
-                            best_t = t;
-                            best_kind = K_PAIR;
-                            best_other = j;
-                            best_ver = bj.ver;
-                        }
-                    }
+            let c = d0 * d0 + d1 * d1 - sig * sig;
+            // Overlapping by round-off but already separating faster than
+            // the growth (normal speed ≥ σ'): no collision now or later
+            // (`collide_pair` would leave them alone, and a collision at
+            // once would repeat for ever).
+            if c <= 0.0 && b + sig * sigp >= (c + sig * sig).max(0.0).sqrt() * sigp {
+                continue;
+            }
+            if let Some(u) = pair_time(a, b, c) {
+                let t = now + u;
+                if t < best_t {
+                    best_t = t;
+                    best_other = entry;
+                    best_ver = bj.ver;
                 }
             }
         }
@@ -627,57 +775,33 @@ impl Simulation {
             }
         }
         // Circular wall: |x + v u| = (Rc − r) − g u.
-        if let Some(rc) = self.circle {
-            let rho = rc - r_i;
-            let c = bi.x[0] * bi.x[0] + bi.x[1] * bi.x[1] - rho * rho;
-            let b = bi.x[0] * bi.v[0] + bi.x[1] * bi.v[1] + rho * g_i;
-            let a = bi.v[0] * bi.v[0] + bi.v[1] * bi.v[1] - g_i * g_i;
-            let u = if b > 0.0 {
-                if c >= 0.0 {
-                    Some(0.0)
-                } else {
-                    let disc = (b * b - a * c).max(0.0);
-                    Some(-c / (b + disc.sqrt()))
-                }
-            } else if a > 0.0 {
-                let disc = (b * b - a * c).max(0.0);
-                Some(((-b + disc.sqrt()) / a).max(0.0))
-            } else {
-                None
-            };
-            if let Some(u) = u {
-                let t = now + u;
-                if t < best_t {
-                    best_t = t;
-                    best_kind = K_CIRCLE;
-                    best_other = 0;
-                }
-            }
-        }
-        // Cell crossings, in frame coordinates.
-        let q = [bi.x[0] - self.frame.origin[0], bi.x[1] - self.frame.origin[1]];
-        let cc = [cx, cy];
-        for k in 0..2 {
-            let f = self.inv[k][0] * q[0] + self.inv[k][1] * q[1];
-            let w = self.inv[k][0] * bi.v[0] + self.inv[k][1] * bi.v[1];
-            let (edge, code) = if w > 0.0 {
-                if !self.frame.periodic[k] && cc[k] + 1 == self.m[k] {
-                    continue;
-                }
-                ((cc[k] + 1) as f64 * self.inv_m[k], 2 * k as u32 + 1)
-            } else if w < 0.0 {
-                if !self.frame.periodic[k] && cc[k] == 0 {
-                    continue;
-                }
-                (cc[k] as f64 * self.inv_m[k], 2 * k as u32)
-            } else {
-                continue;
-            };
-            let t = now + ((edge - f) / w).max(0.0);
+        if let Some(rc) = self.circle
+            && let Some(u) = exit_time(bi.x, bi.v, rc - r_i, g_i)
+        {
+            let t = now + u;
             if t < best_t {
                 best_t = t;
-                best_kind = K_CELL;
-                best_other = code;
+                best_kind = K_CIRCLE;
+                best_other = 0;
+            }
+        }
+        // Escape from the reach disk: |p + v u| = room − g u with p the
+        // offset from the anchor. The distance to the edge, |p + v u| −
+        // (room − g u), is convex in u and negative now: if it is still
+        // negative at the earliest event so far, the escape comes later.
+        let a = self.anchors[i];
+        let p = [bi.x[0] - a[0], bi.x[1] - a[1]];
+        let room = self.reach[i] - r_i;
+        let u = best_t - now;
+        let (q0, q1, left) = (p[0] + bi.v[0] * u, p[1] + bi.v[1] * u, room - g_i * u);
+        if !(left > 0.0 && q0 * q0 + q1 * q1 < left * left)
+            && let Some(u) = exit_time(p, bi.v, room, g_i)
+        {
+            let t = now + u;
+            if t < best_t {
+                best_t = t;
+                best_kind = K_ESCAPE;
+                best_other = 0;
             }
         }
 
@@ -692,11 +816,13 @@ impl Simulation {
         b.t = self.now;
     }
 
-    fn collide_pair(&mut self, i: usize, j: usize) {
+    /// Elastic collision of `i` with the image `shifts[code]` of `j`.
+    fn collide_pair(&mut self, i: usize, j: usize, code: u32) {
         self.advance(i);
         self.advance(j);
         let (bi, bj) = (self.bodies[i], self.bodies[j]);
-        let d = self.frame.min_image([bj.x[0] - bi.x[0], bj.x[1] - bi.x[1]]);
+        let sh = self.shifts[code as usize];
+        let d = [bj.x[0] + sh[0] - bi.x[0], bj.x[1] + sh[1] - bi.x[1]];
         let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
         if len > 0.0 {
             let nrm = [d[0] / len, d[1] / len];
@@ -734,41 +860,6 @@ impl Simulation {
         b.ver = b.ver.wrapping_add(1);
     }
 
-    fn transfer(&mut self, i: usize, code: u32) {
-        self.advance(i);
-        let k = (code / 2) as usize;
-        let up = code % 2 == 1;
-        let [mx, _] = self.m;
-        let old = self.bodies[i].cell as usize;
-        let mut c = [old % mx, old / mx];
-        if up {
-            c[k] += 1;
-            if c[k] == self.m[k] {
-                c[k] = 0;
-                let b = &mut self.bodies[i];
-                b.x[0] -= self.frame.basis[k][0];
-                b.x[1] -= self.frame.basis[k][1];
-            }
-        } else if c[k] == 0 {
-            c[k] = self.m[k] - 1;
-            let b = &mut self.bodies[i];
-            b.x[0] += self.frame.basis[k][0];
-            b.x[1] += self.frame.basis[k][1];
-        } else {
-            c[k] -= 1;
-        }
-        let new = c[1] * mx + c[0];
-        // Remove from the old cell (swap-remove, fixing the moved body's slot).
-        let slot = self.bodies[i].slot;
-        if let Some(moved) = self.cells.swap_remove(old, slot) {
-            self.bodies[moved as usize].slot = slot;
-        }
-        let slot = self.cells.push(new, i as u32);
-        let b = &mut self.bodies[i];
-        b.cell = new as u32;
-        b.slot = slot;
-    }
-
     /// Processes events until `count` more collisions have happened or the
     /// next window boundary is reached; returns the number processed.
     fn run_until(&mut self, target: u64) -> Result<u64, BilliardsError> {
@@ -782,12 +873,12 @@ impl Simulation {
             self.now = e.t;
             match e.kind {
                 K_PAIR => {
-                    let j = e.other as usize;
+                    let j = (e.other & INDEX_MASK) as usize;
                     if self.bodies[j].ver != e.ver {
                         self.predict(i);
                         continue;
                     }
-                    self.collide_pair(i, j);
+                    self.collide_pair(i, j, e.other >> INDEX_BITS);
                     self.collisions += 1;
                     self.predict(i);
                     self.predict(j);
@@ -810,7 +901,7 @@ impl Simulation {
                     self.predict(i);
                 }
                 _ => {
-                    self.transfer(i, e.other);
+                    self.escape(i);
                     self.predict(i);
                     continue;
                 }
@@ -845,11 +936,9 @@ impl Simulation {
         self.close_segment()?;
         let g = self.scheduled_growth(r);
         self.reset_time_origin();
-        if self.bodies.len() >= SORT_MIN_N {
-            self.sort_by_cell();
-        }
         // At the time origin a new rate keeps R continuous.
         self.g = g;
+        self.anchor_all(self.bodies.len() >= SORT_MIN_N);
         self.predict_all();
         Ok(growth)
     }
@@ -931,27 +1020,28 @@ impl Simulation {
         }
     }
 
-    /// Centres (wrapped into the frame), size factors and base radius now.
-    /// Renumbers the bodies in cell order (cell by cell, each cell's list in
-    /// order), so that neighbours sit close together in memory. Called at a
-    /// time origin, before the calendar is rebuilt.
+    /// Renumbers the bodies in the order of their cells (cell by cell,
+    /// each cell's bodies in their present order), so that neighbours sit
+    /// close together in memory. Leaves the grid, the anchors and the
+    /// neighbour lists to the caller (`anchor_all`).
     fn sort_by_cell(&mut self) {
-        let n = self.bodies.len();
-        let cells = self.m[0] * self.m[1];
-        let mut order = Vec::with_capacity(n);
-        for c in 0..cells {
-            order.extend(self.cells.get(c).iter().map(|&k| k as usize));
+        let mut start = vec![0usize; self.m[0] * self.m[1] + 1];
+        for b in &self.bodies {
+            start[b.cell as usize + 1] += 1;
         }
-        debug_assert_eq!(order.len(), n);
+        for c in 1..start.len() {
+            start[c] += start[c - 1];
+        }
+        let mut order = vec![0usize; self.bodies.len()];
+        for (k, b) in self.bodies.iter().enumerate() {
+            let c = b.cell as usize;
+            order[start[c]] = k;
+            start[c] += 1;
+        }
         self.bodies = order.iter().map(|&k| self.bodies[k]).collect();
         self.ids = order.iter().map(|&k| self.ids[k]).collect();
         self.load = order.iter().map(|&k| self.load[k]).collect();
         self.last_load = order.iter().map(|&k| self.last_load[k]).collect();
-        self.cells = Grid::new(cells);
-        for k in 0..n {
-            let c = self.bodies[k].cell as usize;
-            self.bodies[k].slot = self.cells.push(c, k as u32);
-        }
     }
 
     /// Puts per-body values back in the original numbering.
@@ -995,26 +1085,26 @@ fn centre(c: &Container) -> [f64; 2] {
 }
 
 /// The neighbour table of one axis of `count` cells (see `Simulation::wraps`).
-fn wrap_table(count: usize, periodic: bool) -> Vec<(u32, f64)> {
+fn wrap_table(count: usize, periodic: bool) -> Vec<(u32, u32)> {
     (-1..=count as i64)
         .map(|n| {
             if (0..count as i64).contains(&n) {
-                (n as u32, 0.0)
+                (n as u32, 1)
             } else if !periodic {
-                (u32::MAX, 0.0)
+                (u32::MAX, 1)
             } else if n < 0 {
-                ((n + count as i64) as u32, -1.0)
+                ((n + count as i64) as u32, 0)
             } else {
-                ((n - count as i64) as u32, 1.0)
+                ((n - count as i64) as u32, 2)
             }
         })
         .collect()
 }
 
-/// The cell lists in one flat array: cell `c` holds its bodies in
-/// `items[c·cap .. c·cap + len[c]]`. A full cell doubles every cell's
-/// capacity (bodies keep their slots), so there is no allocation per event
-/// and no pointer to follow per cell.
+/// Short lists in one flat array (the bodies of each cell, the neighbours
+/// of each body): list `c` is `items[c·cap .. c·cap + len[c]]`. A full
+/// list doubles every list's capacity (items keep their slots), so there
+/// is no allocation per event and no pointer to follow per list.
 #[derive(Clone, Debug)]
 struct Grid {
     cap: usize,
@@ -1023,9 +1113,8 @@ struct Grid {
 }
 
 impl Grid {
-    fn new(cells: usize) -> Grid {
-        let cap = 8;
-        Grid { cap, len: vec![0; cells], items: vec![0; cells * cap] }
+    fn new(lists: usize, cap: usize) -> Grid {
+        Grid { cap, len: vec![0; lists], items: vec![0; lists * cap] }
     }
 
     #[inline]
@@ -1050,6 +1139,22 @@ impl Grid {
         self.items[c * self.cap + slot] = i;
         self.len[c] += 1;
         slot as u32
+    }
+
+    /// Empties list `c`.
+    fn clear(&mut self, c: usize) {
+        self.len[c] = 0;
+    }
+
+    /// Removes from list `c` the entry whose index bits are `i` (moving the
+    /// last entry into its place), if there is one.
+    fn remove_index(&mut self, c: usize, i: u32) {
+        let base = c * self.cap;
+        let len = self.len[c] as usize;
+        if let Some(k) = self.items[base..base + len].iter().position(|&e| e & INDEX_MASK == i) {
+            self.items[base + k] = self.items[base + len - 1];
+            self.len[c] -= 1;
+        }
     }
 
     /// Removes the body in `slot` of cell `c` by moving the last one there;
@@ -1125,7 +1230,7 @@ mod tests {
         sim.step(3_000).unwrap();
         let before = sim.state();
         sim.reset_time_origin();
-        sim.sort_by_cell();
+        sim.anchor_all(true);
         sim.predict_all();
         assert_eq!(sim.state(), before);
         let cells: Vec<u32> = sim.bodies.iter().map(|b| b.cell).collect();
@@ -1139,9 +1244,65 @@ mod tests {
         assert!(max_radius(&sim.container, &pos, &s) >= r * (1.0 - 1e-9));
     }
 
+    /// Brute force: every pair whose reach disks overlap lists the other,
+    /// with the image code of the nearest image, and no other pair does;
+    /// every body is inside its reach disk and listed in its anchor's cell.
+    fn check_neighbour_lists(sim: &mut Simulation) {
+        sim.advance_all();
+        let n = sim.bodies.len();
+        let r = sim.radius();
+        for i in 0..n {
+            let b = sim.bodies[i];
+            let off = [b.x[0] - sim.anchors[i][0], b.x[1] - sim.anchors[i][1]];
+            let room = sim.reach[i] - b.s * r;
+            assert!((off[0] * off[0] + off[1] * off[1]).sqrt() <= room * (1.0 + 1e-9) + 1e-15, "{i} escaped");
+            assert_eq!(sim.cells.get(b.cell as usize)[b.slot as usize] as usize, i);
+            let mut listed: Vec<u32> = sim.neighbours.get(i).to_vec();
+            listed.sort_unstable();
+            let mut expected = Vec::new();
+            for j in 0..n {
+                let d = sim.frame.min_image([
+                    sim.anchors[j][0] - sim.anchors[i][0],
+                    sim.anchors[j][1] - sim.anchors[i][1],
+                ]);
+                if j != i && d[0] * d[0] + d[1] * d[1] < (sim.reach[i] + sim.reach[j]).powi(2) {
+                    let code = (0..9)
+                        .find(|&c| {
+                            let sh = sim.shifts[c];
+                            let e = [
+                                sim.anchors[j][0] + sh[0] - sim.anchors[i][0] - d[0],
+                                sim.anchors[j][1] + sh[1] - sim.anchors[i][1] - d[1],
+                            ];
+                            e[0].abs() + e[1].abs() < 1e-9
+                        })
+                        .expect("image within one period");
+                    expected.push(j as u32 | (code as u32) << INDEX_BITS);
+                }
+            }
+            expected.sort_unstable();
+            assert_eq!(listed, expected, "neighbours of {i}");
+        }
+    }
+
+    #[test]
+    fn neighbour_lists_stay_exact_through_escapes_and_windows() {
+        for c in [Container::Torus { aspect: 0.8 }, Container::Hexagon, Container::Strip { aspect: 0.4 }] {
+            let params = Params { rate: 1.0, window: 3_000, ..Params::new(c, 150) };
+            let mut sim = Simulation::new(&params, &mut ChaCha8Rng::seed_from_u64(8)).unwrap();
+            check_neighbour_lists(&mut sim);
+            for _ in 0..5 {
+                sim.step(1_700).unwrap();
+                check_neighbour_lists(&mut sim);
+                let (pos, s, r) = sim.state();
+                assert!(max_radius(&sim.container, &pos, &s) >= r * (1.0 - 1e-9), "{c}: overlap");
+            }
+            assert!(sim.phi() > 0.5, "{c}: phi {}", sim.phi());
+        }
+    }
+
     #[test]
     fn a_full_cell_doubles_the_capacity_and_keeps_every_slot() {
-        let mut g = Grid::new(3);
+        let mut g = Grid::new(3, 8);
         let slots: Vec<u32> = (0..20).map(|i| g.push(1, i)).collect();
         g.push(0, 99);
         assert_eq!(slots, (0..20).collect::<Vec<u32>>());

@@ -13,8 +13,9 @@ fn best_of(params: &Params, seeds: u64) -> f64 {
 
 #[test]
 fn ten_disks_in_the_square_reach_the_known_optimum() {
+    // About a third of the seeds end at the optimum (the others at 0.686032).
     let params = Params { rate: 0.01, ..Params::new(Container::Square, 10) };
-    let phi = best_of(&params, 3);
+    let phi = best_of(&params, 8);
     assert!((phi - 0.690035785264).abs() < 1e-9, "{phi}");
 }
 
