@@ -95,6 +95,12 @@ impl Placed {
         p
     }
 
+    /// Largest distance from the frame's origin that the bounding circle
+    /// reaches.
+    pub fn reach(&self) -> f64 {
+        self.bound_center.norm() + self.bound_radius
+    }
+
     /// Whether this edge's rectangle and another one (centre `center`, axis
     /// `u`, half extents `half`) are apart by at least `tol` across the axis
     /// of either (then the edges cannot meet).

@@ -56,7 +56,8 @@ pub struct Shape {
     pub(crate) collider: Collider,
     /// Boundary edges followed by spikes, with a bounding circle each.
     pub(crate) all_edges: Vec<(Edge, Vec2, f64)>,
-    /// The same edges in the form the crossing tests read.
+    /// The same edges in the form the crossing tests read, those reaching
+    /// farthest from the centroid first.
     pub(crate) placed: Vec<Placed>,
     pub(crate) pieces: Vec<MonotonePiece>,
     pub(crate) deep_point: Vec2,
@@ -172,7 +173,12 @@ impl Shape {
                 (e, c, r)
             })
             .collect();
+        // Edges reaching farthest out first (spikes before the body): they
+        // are the likeliest to cross another shape's, and the search stops
+        // at the first proper crossing. (The outcome does not depend on the
+        // order.)
         shape.placed = shape.all_edges.iter().map(|(e, _, _)| Placed::new(e)).collect();
+        shape.placed.sort_by(|p, q| p.reach().total_cmp(&q.reach()).reverse());
         shape.circumradius =
             shape.all_edges.iter().map(|(e, _, _)| e.max_distance_from_origin()).fold(0.0, f64::max);
         shape.inradius =
