@@ -18,6 +18,7 @@ mod convex_arcs;
 pub mod edge;
 mod error;
 pub mod families;
+mod hull;
 mod intersect;
 mod overlap;
 mod placed;

@@ -14,11 +14,14 @@
 //! 3. two round convex shapes with arcs (curved triangles with k > 0,
 //!    Reuleaux; polygons with them) → the largest gap over the support
 //!    features within the inradius cone ([`crate::convex_arcs`]);
-//! 4. anything else → every pair of edges (segment, arc, spike) whose
-//!    bounding circles and chord rectangles meet is tested for a proper
-//!    crossing; a crossing within the tolerance of an edge's end is resolved
-//!    by testing how deep those end points lie in the other shape; with no
-//!    crossing, one shape may still contain the other, which a
+//! 4. anything else: two shapes whose hulls are triangles (concave and
+//!    spiked curved triangles) with centroids far apart → apart if the
+//!    triangles are, along the normal of either that faces the other
+//!    ([`crate::hull`]); then every pair of edges (segment, arc, spike)
+//!    whose bounding circles and chord rectangles meet is tested for a
+//!    proper crossing; a crossing within the tolerance of an edge's end is
+//!    resolved by testing how deep those end points lie in the other shape;
+//!    with no crossing, one shape may still contain the other, which a
 //!    point-in-shape test settles.
 //!
 //! Every fast path decides as the general one does outside the tolerance
@@ -27,6 +30,7 @@
 use crate::convex::{Motion, rect_rect_overlap, rect_star_overlap, sat_overlap};
 use crate::convex_arcs::convex_arcs_overlap;
 use crate::edge::{Vec2, cross};
+use crate::hull::hulls_apart;
 use crate::intersect::edge_distance;
 use crate::placed::Placed;
 use crate::shape::{Collider, Shape};
@@ -39,6 +43,13 @@ use crate::shape::{Collider, Shape};
 /// 1e-15 per operation) so that exactly jammed contacts are accepted, and far
 /// below the 1e-9 gaps that the optimizer resolves.
 pub const CONTACT_TOLERANCE: f64 = 1e-12;
+
+/// Fraction of the sum of circumradii below which the centroid distance
+/// skips the hull test ([`crate::hull`]): on the bench's uniform poses of the
+/// concave and spiked curved triangles 94–95% of the poses whose hulls are
+/// apart lie beyond it, and 86–87% of the near-contact poses (whose hulls
+/// always overlap) within it, where the test would only add its cost.
+const HULL_TEST_REACH: f64 = 0.7;
 
 /// Where shape `b` sits in the body frame of shape `a`: its centroid offset
 /// and its rotation relative to `a`, with the cosine and sine kept so that
@@ -109,6 +120,8 @@ pub fn overlaps_within(a: &Shape, b: &Shape, b_in_a: &Pose, relative_tolerance: 
         return true;
     }
     let m = b_in_a.motion();
+    // Hulls are tested only for centroids this far apart (see HULL_TEST_REACH).
+    let far = HULL_TEST_REACH * reach;
     match (&a.collider, &b.collider) {
         (Collider::ConvexPolygon(p), Collider::ConvexPolygon(q)) => sat_overlap(p, q, &m, tol),
         (Collider::PolygonUnion(ps), Collider::PolygonUnion(qs)) => match (&a.rect_star, &b.rect_star) {
@@ -123,7 +136,10 @@ pub fn overlaps_within(a: &Shape, b: &Shape, b_in_a: &Pose, relative_tolerance: 
         }
         (Collider::General, _) | (_, Collider::General) => match (&a.convex_arcs, &b.convex_arcs) {
             (Some(x), Some(y)) => convex_arcs_overlap(x, y, &m, tol),
-            _ => general_overlap(a, b, &m, tol),
+            _ => match (&a.hull, &b.hull) {
+                (Some(x), Some(y)) if d2 >= far * far && hulls_apart(x, y, &m, tol) => false,
+                _ => general_overlap(a, b, &m, tol),
+            },
         },
     }
 }

@@ -5,6 +5,7 @@ use crate::convex::{ConvexPolygon, RectStar};
 use crate::convex_arcs::ConvexArcs;
 use crate::edge::{Arc, Edge, Segment, Vec2, cross};
 use crate::error::ShapeError;
+use crate::hull::Hull;
 use crate::intersect::{edge_distance, edge_intersections};
 use crate::placed::Placed;
 use std::f64::consts::PI;
@@ -65,6 +66,8 @@ pub struct Shape {
     pub(crate) rect_star: Option<RectStar>,
     /// A convex shape's support features.
     pub(crate) convex_arcs: Option<ConvexArcs>,
+    /// A convex polygon containing the shape, when no arc bulges outward.
+    pub(crate) hull: Option<Hull>,
 }
 
 impl Shape {
@@ -158,6 +161,7 @@ impl Shape {
             deep_point: Vec2::zeros(),
             rect_star: None,
             convex_arcs: None,
+            hull: None,
         };
         shape.pieces = monotone_pieces(&shape.boundary);
         for (k, s) in shape.spikes.iter().enumerate() {
@@ -179,6 +183,10 @@ impl Shape {
         // order.)
         shape.placed = shape.all_edges.iter().map(|(e, _, _)| Placed::new(e)).collect();
         shape.placed.sort_by(|p, q| p.reach().total_cmp(&q.reach()).reverse());
+        shape.hull = Hull::new(
+            &shape.boundary,
+            &shape.all_edges[shape.boundary.len()..].iter().map(|(e, _, _)| *e).collect::<Vec<_>>(),
+        );
         shape.circumradius =
             shape.all_edges.iter().map(|(e, _, _)| e.max_distance_from_origin()).fold(0.0, f64::max);
         shape.inradius =
