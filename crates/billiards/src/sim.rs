@@ -100,8 +100,6 @@ struct Calendar {
     /// [`HEAP_PADDING`] entries at infinity so that every inner node has
     /// four children in the array (they never move: nothing is later).
     heap: Vec<(f64, u32)>,
-    /// Number of bodies (heap entries before the padding).
-    len: usize,
     pos: Vec<u32>,
     ev: Vec<Event>,
 }
@@ -112,7 +110,6 @@ const HEAP_PADDING: usize = 4;
 impl Calendar {
     fn reset(&mut self, n: usize) {
         self.heap = (0..(n + HEAP_PADDING) as u32).map(|i| (f64::INFINITY, i)).collect();
-        self.len = n;
         self.pos = (0..n as u32).collect();
         self.ev = vec![NO_EVENT; n];
     }
@@ -136,23 +133,20 @@ impl Calendar {
                 k = p;
             }
         } else {
-            loop {
-                let first = 4 * k + 1;
-                if first >= self.len {
-                    break;
-                }
+            // Past the last inner node the children are padding (never
+            // earlier) or past the end of the array.
+            while let Some(kids) = self.heap.get(4 * k + 1..4 * k + 5) {
                 // The earliest of the four children (the first on ties).
-                let kids = &self.heap[first..first + 4];
                 let (a, ta) = if kids[1].0 < kids[0].0 { (1, kids[1].0) } else { (0, kids[0].0) };
                 let (b, tb) = if kids[3].0 < kids[2].0 { (3, kids[3].0) } else { (2, kids[2].0) };
-                let (c, ct) = if tb < ta { (first + b, tb) } else { (first + a, ta) };
-                if ct >= t {
+                let c = if tb < ta { b } else { a };
+                let down = kids[c];
+                if down.0 >= t {
                     break;
                 }
-                let down = self.heap[c];
                 self.heap[k] = down;
                 self.pos[down.1 as usize] = k as u32;
-                k = c;
+                k = 4 * k + 1 + c;
             }
         }
         self.heap[k] = (t, i as u32);
