@@ -100,3 +100,54 @@ fn bad_input_is_a_clear_error() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn grain_statistics_and_picture_are_written_and_consistent() {
+    let dir = std::env::temp_dir().join(format!("densest-billiards-grains-{}", std::process::id()));
+    let dir_s = dir.to_str().unwrap();
+    let args = [
+        "billiards",
+        "--container",
+        "torus",
+        "--n",
+        "300",
+        "--seeds",
+        "2",
+        "--rate",
+        "0.1",
+        "--json",
+        "--out",
+        dir_s,
+    ];
+    let v = json(&args);
+    let n = 300.0;
+    let definition = &v["grain_definition"];
+    let min_grain = definition["min_grain"].as_f64().unwrap();
+    assert!(definition["psi6_threshold"].as_f64().unwrap() > 0.0);
+    let mut records: Vec<&serde_json::Value> = vec![&v["best"]];
+    records.extend(v["runs"].as_array().unwrap());
+    assert_eq!(records.len(), 3);
+    for r in records {
+        let g = &r["grains"];
+        let crystalline = g["crystalline_fraction"].as_f64().unwrap();
+        let (count, mean) = (g["grains"].as_f64().unwrap(), g["mean_size"].as_f64().unwrap());
+        let largest = g["largest"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&crystalline), "{g}");
+        // The grains hold crystalline disks only, and at least min_grain each.
+        assert!(count * mean <= crystalline * n + 1e-9, "{g}");
+        if count > 0.0 {
+            assert!(largest >= mean && mean >= min_grain && largest <= n, "{g}");
+        } else {
+            assert_eq!(largest, 0.0, "{g}");
+        }
+        assert!((g["largest_fraction"].as_f64().unwrap() - largest / n).abs() < 1e-12, "{g}");
+        let rate = r["effective_rate"].as_f64().unwrap();
+        assert!(rate > 0.0 && rate <= 0.1 * 1.5, "{rate}");
+    }
+    let picture = std::fs::read_to_string(dir.join("best_grains.svg")).unwrap();
+    assert!(picture.starts_with("<svg") && picture.contains("crystalline") && picture.contains("<circle"));
+    assert!(std::fs::metadata(dir.join("best_grains.png")).unwrap().len() > 1000);
+    let text = densest(&args[..args.len() - 3]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("crystalline"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -10,7 +10,7 @@ use crate::packing_file::write_atomic;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use densest_billiards::{
-    ContactKind, Container, Observer, Packing, Params, Progress, Start, StopReason, pack, start,
+    ContactKind, Container, Disk, Observer, Packing, Params, Progress, Start, StopReason, pack, start,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -121,6 +121,36 @@ struct ContactOut {
     gap: f64,
 }
 
+/// Grain statistics of one packing (see `densest_billiards::Packing::grains`).
+#[derive(Serialize, Clone, Copy)]
+struct GrainsOut {
+    /// Fraction of the disks with |ψ6| above the threshold.
+    crystalline_fraction: f64,
+    /// Number of grains of at least `min_grain` disks.
+    grains: usize,
+    /// Mean size of those grains, in disks.
+    mean_size: f64,
+    /// Size of the largest grain, in disks.
+    largest: usize,
+    /// The largest grain over n.
+    largest_fraction: f64,
+}
+
+/// The thresholds of the grain analysis, for the JSON reader.
+#[derive(Serialize)]
+struct GrainDefinition {
+    /// Neighbours: centres closer than this many contact distances.
+    neighbour_cutoff: f64,
+    /// Fewest neighbours of a crystalline disk.
+    min_neighbours: usize,
+    /// |ψ6| a crystalline disk exceeds.
+    psi6_threshold: f64,
+    /// Largest misorientation of neighbours in one grain, degrees.
+    angle_deg: f64,
+    /// Fewest disks of a counted grain.
+    min_grain: usize,
+}
+
 #[derive(Serialize)]
 struct PackingOut {
     phi: f64,
@@ -141,6 +171,12 @@ struct PackingOut {
     polished: bool,
     phi_dynamics: f64,
     stop: &'static str,
+    grains: GrainsOut,
+    /// Effective expansion rate over the ordering stretch (see `RateMeter`).
+    effective_rate: Option<f64>,
+    /// Mean r.m.s. speed over the ordering stretch, in units of the speed
+    /// the velocities are rescaled to.
+    heating: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -152,6 +188,9 @@ struct RunOut {
     collisions: u64,
     elapsed_s: f64,
     polished: bool,
+    grains: GrainsOut,
+    effective_rate: Option<f64>,
+    heating: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -160,6 +199,7 @@ struct Output {
     runs: Vec<RunOut>,
     reference: Option<f64>,
     elapsed_s: f64,
+    grain_definition: GrainDefinition,
 }
 
 /// Everything a run needs, resolved from the file and the flags.
@@ -265,20 +305,124 @@ fn plan(args: &BilliardsArgs) -> Result<Plan> {
     })
 }
 
+/// Reduced pressure from which on the structure is frozen: the dynamics
+/// then slows the growth below the nominal rate (its `FREEZE_PRESSURE`).
+const FROZEN_PRESSURE: f64 = 1e3;
+
+/// Density from which on the disks order: the hard-disk fluid turns
+/// hexatic and solid at φ ≈ 0.70–0.72. The *ordering stretch* of a run, over
+/// which the effective rate is reported, runs from the window that reaches
+/// this density to the last one below [`FROZEN_PRESSURE`].
+const ORDERING_PHI: f64 = 0.70;
+
+/// The effective expansion rate, measured from the window reports.
+///
+/// In a window of `W` collisions with reduced pressure `Z − 1` (the collision
+/// virial), hard disks of diameter `σ` travel, each, a path
+/// `∫v dt = W σ √(2π) / (2 N (Z − 1))` at r.m.s. speed `v` (Enskog: the
+/// collision rate per disk is `2ρσg(σ)√(πkT)` and `Z − 1 = (π/2)ρσ²g(σ)`).
+/// The effective rate is the diameter growth over that path, `Δσ / ∫v dt`:
+/// `E` itself while the speed stays at its rescaled value, less as the
+/// disks heat up between rescalings. Over a stretch of windows it is
+/// `ΣΔσ / Σ∫v dt`; the heating is `Σ∫v dt / (v₀ ΣΔt)`, `v₀` the rescaled speed.
+#[derive(Default)]
+struct RateMeter {
+    /// Mean spacing √(area / n): the rescaled r.m.s. speed per unit time.
+    spacing: f64,
+    n: f64,
+    last_collisions: u64,
+    last_time: f64,
+    /// Sums over the ordering stretch: diameter growth, path, time.
+    growth: f64,
+    path: f64,
+    time: f64,
+}
+
+impl RateMeter {
+    fn new(container: Container, n: usize) -> RateMeter {
+        RateMeter { spacing: (container.area() / n as f64).sqrt(), n: n as f64, ..RateMeter::default() }
+    }
+
+    /// Takes one window's report; returns its effective rate and heating.
+    fn window(&mut self, p: &Progress) -> Option<(f64, f64)> {
+        let collisions = (p.collisions - self.last_collisions) as f64;
+        let dt = p.time - self.last_time;
+        self.last_collisions = p.collisions;
+        self.last_time = p.time;
+        if !(p.pressure > 0.0 && dt > 0.0 && p.rel_growth.is_finite()) {
+            return None;
+        }
+        // Equal disks: φ = nπR²/area, so R = ℓ √(φ/π).
+        let sigma = 2.0 * self.spacing * (p.phi / std::f64::consts::PI).sqrt();
+        let growth = sigma * p.rel_growth;
+        let path = collisions * sigma * (2.0 * std::f64::consts::PI).sqrt() / (2.0 * self.n * p.pressure);
+        if p.phi >= ORDERING_PHI && p.pressure < FROZEN_PRESSURE {
+            self.growth += growth;
+            self.path += path;
+            self.time += dt;
+        }
+        Some((growth / path, path / (self.spacing * dt)))
+    }
+
+    /// Effective rate and heating over the ordering stretch, if the run had one.
+    fn summary(&self) -> (Option<f64>, Option<f64>) {
+        if self.path > 0.0 {
+            (Some(self.growth / self.path), Some(self.path / (self.spacing * self.time)))
+        } else {
+            (None, None)
+        }
+    }
+}
+
 struct Reporter {
     seed: u64,
     verbose: bool,
+    meter: RateMeter,
 }
 
 impl Observer for Reporter {
     fn progress(&mut self, p: &Progress) -> bool {
+        let rate = self.meter.window(p);
         if self.verbose {
+            let (e, heat) = rate.unwrap_or((f64::NAN, f64::NAN));
             eprintln!(
-                "seed {}: {} collisions, phi {:.12}, growth {:.2e}, t {:.4}",
-                self.seed, p.collisions, p.phi, p.rel_growth, p.time
+                "seed {}: {} collisions, phi {:.12}, growth {:.2e}, t {:.4}, Z {:.3e}, E_eff {:.3e}, heating {:.3}",
+                self.seed, p.collisions, p.phi, p.rel_growth, p.time, p.pressure, e, heat
             );
         }
         true
+    }
+}
+
+/// One seed's outcome.
+struct SeedResult {
+    seed: u64,
+    packing: Packing,
+    elapsed_s: f64,
+    grains: GrainsOut,
+    effective_rate: Option<f64>,
+    heating: Option<f64>,
+}
+
+fn grain_stats(p: &Packing) -> GrainsOut {
+    let g = p.grains();
+    GrainsOut {
+        crystalline_fraction: g.crystalline_fraction(),
+        grains: g.sizes.len(),
+        mean_size: g.mean_size(),
+        largest: g.largest(),
+        largest_fraction: g.largest_fraction(),
+    }
+}
+
+fn grain_definition(p: &Packing) -> GrainDefinition {
+    let t = p.grains().thresholds;
+    GrainDefinition {
+        neighbour_cutoff: t.neighbour_cutoff,
+        min_neighbours: t.min_neighbours,
+        psi6_threshold: t.psi6,
+        angle_deg: t.angle_deg,
+        min_grain: t.min_grain,
     }
 }
 
@@ -290,7 +434,8 @@ fn stop_name(s: StopReason) -> &'static str {
     }
 }
 
-fn to_out(p: &Packing, plan: &Plan, seed: u64, elapsed_s: f64) -> PackingOut {
+fn to_out(r: &SeedResult, plan: &Plan) -> PackingOut {
+    let p = &r.packing;
     let aspect = match p.container {
         Container::Torus { aspect } | Container::Strip { aspect } => Some(aspect),
         _ => None,
@@ -300,7 +445,7 @@ fn to_out(p: &Packing, plan: &Plan, seed: u64, elapsed_s: f64) -> PackingOut {
         n: p.disks.len(),
         container: p.container.name().to_string(),
         aspect,
-        seed,
+        seed: r.seed,
         rate: plan.params.rate,
         disks: p.disks.iter().map(|d| DiskOut { x: d.x, y: d.y, r: d.r }).collect(),
         contacts: p.contacts.len(),
@@ -318,10 +463,13 @@ fn to_out(p: &Packing, plan: &Plan, seed: u64, elapsed_s: f64) -> PackingOut {
         contact_tol: p.contact_tol,
         min_noncontact_gap: p.min_noncontact_gap,
         collisions: p.collisions,
-        elapsed_s,
+        elapsed_s: r.elapsed_s,
         polished: p.polished,
         phi_dynamics: p.phi_dynamics,
         stop: stop_name(p.stop),
+        grains: r.grains,
+        effective_rate: r.effective_rate,
+        heating: r.heating,
     }
 }
 
@@ -330,15 +478,20 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
     let plan = plan(&args)?;
     let t0 = Instant::now();
     let seeds: Vec<u64> = (0..plan.seeds).map(|k| plan.first_seed + k).collect();
-    let work = || -> Vec<Result<(u64, Packing, f64)>> {
+    let work = || -> Vec<Result<SeedResult>> {
         seeds
             .par_iter()
             .map(|&seed| {
                 let t = Instant::now();
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                let mut rep = Reporter { seed, verbose: args.verbose };
-                let p = pack(&plan.params, &mut rng, &mut rep).with_context(|| format!("seed {seed}"))?;
-                Ok((seed, p, t.elapsed().as_secs_f64()))
+                let meter = RateMeter::new(plan.params.container, plan.params.n);
+                let mut rep = Reporter { seed, verbose: args.verbose, meter };
+                let packing =
+                    pack(&plan.params, &mut rng, &mut rep).with_context(|| format!("seed {seed}"))?;
+                let elapsed_s = t.elapsed().as_secs_f64();
+                let (effective_rate, heating) = rep.meter.summary();
+                let grains = grain_stats(&packing);
+                Ok(SeedResult { seed, packing, elapsed_s, grains, effective_rate, heating })
             })
             .collect()
     };
@@ -347,44 +500,51 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
         Some(k) => rayon::ThreadPoolBuilder::new().num_threads(k).build()?.install(work),
         None => work(),
     };
-    let results: Vec<(u64, Packing, f64)> = results.into_iter().collect::<Result<_>>()?;
+    let results: Vec<SeedResult> = results.into_iter().collect::<Result<_>>()?;
     let best = results
         .iter()
-        .max_by(|a, b| a.1.phi.total_cmp(&b.1.phi).then(b.0.cmp(&a.0)))
+        .max_by(|a, b| a.packing.phi.total_cmp(&b.packing.phi).then(b.seed.cmp(&a.seed)))
         .context("no seed finished")?;
     let elapsed = t0.elapsed().as_secs_f64();
     let out = Output {
-        best: to_out(&best.1, &plan, best.0, best.2),
+        best: to_out(best, &plan),
         runs: results
             .iter()
-            .map(|(seed, p, e)| RunOut {
-                seed: *seed,
-                phi: p.phi,
-                contacts: p.contacts.len(),
-                rattlers: p.rattlers.len(),
-                collisions: p.collisions,
-                elapsed_s: *e,
-                polished: p.polished,
+            .map(|r| RunOut {
+                seed: r.seed,
+                phi: r.packing.phi,
+                contacts: r.packing.contacts.len(),
+                rattlers: r.packing.rattlers.len(),
+                collisions: r.packing.collisions,
+                elapsed_s: r.elapsed_s,
+                polished: r.packing.polished,
+                grains: r.grains,
+                effective_rate: r.effective_rate,
+                heating: r.heating,
             })
             .collect(),
         reference: plan.reference,
         elapsed_s: elapsed,
+        grain_definition: grain_definition(&best.packing),
     };
     let json = serde_json::to_string_pretty(&out)?;
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         write_atomic(&dir.join("best.json"), json.as_bytes())?;
-        let picture = svg(&best.1);
+        let picture = svg(&best.packing);
         write_atomic(&dir.join("best.svg"), picture.as_bytes())?;
         write_atomic(&dir.join("best.png"), &crate::picture::png(&picture)?)?;
+        let grains = grains_svg(&best.packing, plan.params.rate, &best.grains);
+        write_atomic(&dir.join("best_grains.svg"), grains.as_bytes())?;
+        write_atomic(&dir.join("best_grains.png"), &crate::picture::png(&grains)?)?;
     }
     if let Some(path) = &args.svg {
-        write_atomic(path, svg(&best.1).as_bytes())?;
+        write_atomic(path, svg(&best.packing).as_bytes())?;
     }
     if args.json {
         println!("{json}");
     } else {
-        for r in &out.runs {
+        for (r, run) in out.runs.iter().zip(&results) {
             println!(
                 "seed {:>4}  phi {:.12}  contacts {:>5}  rattlers {:>4}  collisions {:>11}  {:.2} s{}",
                 r.seed,
@@ -395,10 +555,19 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
                 r.elapsed_s,
                 if r.polished { "" } else { "  (not polished)" }
             );
+            let g = &run.grains;
+            let rate = match (run.effective_rate, run.heating) {
+                (Some(e), Some(h)) => format!("  effective E {e:.3e} (heating {h:.3})"),
+                _ => String::new(),
+            };
+            println!(
+                "           crystalline {:.3}  grains {:>4}  mean {:>7.1}  largest {:>5} ({:.3} of n){rate}",
+                g.crystalline_fraction, g.grains, g.mean_size, g.largest, g.largest_fraction
+            );
         }
         println!(
             "best: seed {}  phi {:.12}  ({} disks, {}, E = {})",
-            out.best.seed, out.best.phi, out.best.n, best.1.container, plan.params.rate
+            out.best.seed, out.best.phi, out.best.n, best.packing.container, plan.params.rate
         );
         if let Some(r) = plan.reference {
             println!("reference phi {r:.12}  difference {:+.3e}", out.best.phi - r);
@@ -407,73 +576,157 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The drawing area of a packing's pictures: the container outline, the
+/// map from container to pixel coordinates, and the periodic images drawn.
+struct Canvas {
+    container: Container,
+    /// Bounding box of the outline.
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+    /// Pixels per unit length.
+    scale: f64,
+    /// The outline as an SVG element (no style).
+    shape: String,
+    /// Lattice vectors of the images drawn: the 3×3 neighbourhood in
+    /// periodic directions.
+    shifts: Vec<[f64; 2]>,
+}
+
+/// Margin around the drawing, pixels.
+const PAD: f64 = 10.0;
+
+/// Height of a caption line under a drawing, pixels.
+const CAPTION_LINE: f64 = 20.0;
+
+impl Canvas {
+    fn new(c: Container) -> Canvas {
+        let frame = c.frame();
+        let outline: Vec<[f64; 2]> = match c {
+            Container::Torus { aspect } | Container::Strip { aspect } => {
+                vec![[0.0, 0.0], [1.0, 0.0], [1.0, aspect], [0.0, aspect]]
+            }
+            Container::Hexagon => (0..6)
+                .map(|k| {
+                    let a = std::f64::consts::PI / 6.0 + k as f64 * std::f64::consts::PI / 3.0;
+                    [a.cos(), a.sin()]
+                })
+                .collect(),
+            Container::Square => vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            Container::Circle => vec![[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]],
+            Container::Triangle => vec![[0.0, 0.0], [1.0, 0.0], [0.5, 3f64.sqrt() / 2.0]],
+        };
+        let (x0, x1) =
+            outline.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, q| (a.0.min(q[0]), a.1.max(q[0])));
+        let (y0, y1) =
+            outline.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, q| (a.0.min(q[1]), a.1.max(q[1])));
+        let scale = 800.0 / (x1 - x0);
+        let mut canvas =
+            Canvas { container: c, x0, x1, y0, y1, scale, shape: String::new(), shifts: Vec::new() };
+        canvas.shape = if c == Container::Circle {
+            format!(r#"<circle cx="{:.3}" cy="{:.3}" r="{:.3}"/>"#, canvas.tx(0.0), canvas.ty(0.0), scale)
+        } else {
+            let pts: Vec<String> =
+                outline.iter().map(|q| format!("{:.3},{:.3}", canvas.tx(q[0]), canvas.ty(q[1]))).collect();
+            format!(r#"<polygon points="{}"/>"#, pts.join(" "))
+        };
+        let r0: &[f64] = if frame.periodic[0] { &[-1.0, 0.0, 1.0] } else { &[0.0] };
+        let r1: &[f64] = if frame.periodic[1] { &[-1.0, 0.0, 1.0] } else { &[0.0] };
+        for &a in r0 {
+            for &b in r1 {
+                canvas.shifts.push([
+                    a * frame.basis[0][0] + b * frame.basis[1][0],
+                    a * frame.basis[0][1] + b * frame.basis[1][1],
+                ]);
+            }
+        }
+        canvas
+    }
+
+    fn tx(&self, x: f64) -> f64 {
+        PAD + (x - self.x0) * self.scale
+    }
+
+    fn ty(&self, y: f64) -> f64 {
+        PAD + (self.y1 - y) * self.scale
+    }
+
+    /// Height of the drawing (without a caption), pixels.
+    fn height(&self) -> f64 {
+        (self.y1 - self.y0) * self.scale + 2.0 * PAD
+    }
+
+    /// Opens the document (with room for `caption_lines` lines under the
+    /// drawing), a white background and the group clipped to the container.
+    fn open(&self, out: &mut String, title: &str, caption_lines: usize) {
+        let caption_h = if caption_lines > 0 { CAPTION_LINE * caption_lines as f64 + 16.0 } else { 0.0 };
+        let (w, h) = ((self.x1 - self.x0) * self.scale + 2.0 * PAD, self.height() + caption_h);
+        let _ = writeln!(
+            out,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}">"#
+        );
+        let _ = writeln!(out, r#"<defs><clipPath id="cell">{}</clipPath></defs>"#, self.shape);
+        let _ = writeln!(out, "<title>{}</title>", crate::plot::xml(title));
+        let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+        let _ = writeln!(out, r#"<g clip-path="url(#cell)">"#);
+    }
+
+    /// Closes the clipped group, draws the outline (dashed where periodic)
+    /// and the caption lines under the drawing, and closes the document.
+    fn close(&self, out: &mut String, caption: &[&str]) {
+        let _ = writeln!(out, "</g>");
+        let dash = if self.container.is_periodic() { r#" stroke-dasharray="6,4""# } else { "" };
+        let outline =
+            self.shape.replace("/>", &format!(r#" fill="none" stroke="black" stroke-width="1.5"{dash}/>"#));
+        let _ = writeln!(out, "{outline}");
+        for (k, line) in caption.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                r#"<text x="{PAD}" y="{:.0}" font-family="DejaVu Sans, sans-serif" font-size="14">{}</text>"#,
+                self.height() + 18.0 + CAPTION_LINE * k as f64,
+                crate::plot::xml(line)
+            );
+        }
+        out.push_str("</svg>\n");
+    }
+
+    /// Draws the images of disk `d` that reach into the bounding box.
+    fn disk(&self, out: &mut String, d: &Disk, fill: &str) {
+        for s in &self.shifts {
+            let (x, y) = (d.x + s[0], d.y + s[1]);
+            if x + d.r < self.x0 || x - d.r > self.x1 || y + d.r < self.y0 || y - d.r > self.y1 {
+                continue;
+            }
+            let _ = writeln!(
+                out,
+                r#"<circle cx="{:.3}" cy="{:.3}" r="{:.3}" fill="{fill}" stroke="black" stroke-width="0.8"/>"#,
+                self.tx(x),
+                self.ty(y),
+                d.r * self.scale
+            );
+        }
+    }
+}
+
 /// The paper's picture: disks (rattlers unshaded), contact segments between
 /// centres, triangles of mutually touching disks shaded, dots at wall
 /// contacts. Periodic containers show the images that reach into the cell.
 fn svg(p: &Packing) -> String {
     let c = p.container;
     let frame = c.frame();
-    // Bounding box of the container outline.
-    let outline: Vec<[f64; 2]> = match c {
-        Container::Torus { aspect } | Container::Strip { aspect } => {
-            vec![[0.0, 0.0], [1.0, 0.0], [1.0, aspect], [0.0, aspect]]
-        }
-        Container::Hexagon => (0..6)
-            .map(|k| {
-                let a = std::f64::consts::PI / 6.0 + k as f64 * std::f64::consts::PI / 3.0;
-                [a.cos(), a.sin()]
-            })
-            .collect(),
-        Container::Square => vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
-        Container::Circle => vec![[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]],
-        Container::Triangle => vec![[0.0, 0.0], [1.0, 0.0], [0.5, 3f64.sqrt() / 2.0]],
-    };
-    let (x0, x1) =
-        outline.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, q| (a.0.min(q[0]), a.1.max(q[0])));
-    let (y0, y1) =
-        outline.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, q| (a.0.min(q[1]), a.1.max(q[1])));
-    let width_px = 800.0;
-    let scale = width_px / (x1 - x0);
-    let pad = 10.0;
-    let height_px = (y1 - y0) * scale;
-    let tx = |x: f64| pad + (x - x0) * scale;
-    let ty = |y: f64| pad + (y1 - y) * scale;
+    let canvas = Canvas::new(c);
+    let (tx, ty) = (|x| canvas.tx(x), |y| canvas.ty(y));
     let mut out = String::new();
-    let _ = writeln!(
-        out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}">"#,
-        w = width_px + 2.0 * pad,
-        h = height_px + 2.0 * pad
-    );
-    let shape_path = if c == Container::Circle {
-        format!(r#"<circle cx="{:.3}" cy="{:.3}" r="{:.3}"/>"#, tx(0.0), ty(0.0), scale)
-    } else {
-        let pts: Vec<String> = outline.iter().map(|q| format!("{:.3},{:.3}", tx(q[0]), ty(q[1]))).collect();
-        format!(r#"<polygon points="{}"/>"#, pts.join(" "))
-    };
-    let _ = writeln!(out, r#"<defs><clipPath id="cell">{shape_path}</clipPath></defs>"#);
-    let _ = writeln!(
-        out,
-        r#"<title>{} disks, {}, phi = {:.12}, {} contacts, {} rattlers</title>"#,
+    let title = format!(
+        "{} disks, {}, phi = {:.12}, {} contacts, {} rattlers",
         p.disks.len(),
         c,
         p.phi,
         p.contacts.len(),
         p.rattlers.len()
     );
-    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    // Images to draw: the 3×3 neighbourhood in periodic directions.
-    let mut shifts = Vec::new();
-    let r0: &[f64] = if frame.periodic[0] { &[-1.0, 0.0, 1.0] } else { &[0.0] };
-    let r1: &[f64] = if frame.periodic[1] { &[-1.0, 0.0, 1.0] } else { &[0.0] };
-    for &a in r0 {
-        for &b in r1 {
-            shifts.push([
-                a * frame.basis[0][0] + b * frame.basis[1][0],
-                a * frame.basis[0][1] + b * frame.basis[1][1],
-            ]);
-        }
-    }
+    canvas.open(&mut out, &title, 0);
     let pos: Vec<[f64; 2]> = p.disks.iter().map(|d| [d.x, d.y]).collect();
     let rattler: Vec<bool> = {
         let mut v = vec![false; pos.len()];
@@ -489,23 +742,8 @@ fn svg(p: &Packing) -> String {
             adj[j].push(ct.i);
         }
     }
-    let _ = writeln!(out, r#"<g clip-path="url(#cell)">"#);
-    // Disks.
     for (i, d) in p.disks.iter().enumerate() {
-        let fill = if rattler[i] { "white" } else { "#c8d4e8" };
-        for s in &shifts {
-            let (x, y) = (d.x + s[0], d.y + s[1]);
-            if x + d.r < x0 || x - d.r > x1 || y + d.r < y0 || y - d.r > y1 {
-                continue;
-            }
-            let _ = writeln!(
-                out,
-                r#"<circle cx="{:.3}" cy="{:.3}" r="{:.3}" fill="{fill}" stroke="black" stroke-width="0.8"/>"#,
-                tx(x),
-                ty(y),
-                d.r * scale
-            );
-        }
+        canvas.disk(&mut out, d, if rattler[i] { "white" } else { "#c8d4e8" });
     }
     // Contact triangles.
     for i in 0..pos.len() {
@@ -515,7 +753,7 @@ fn svg(p: &Packing) -> String {
                     continue;
                 }
                 let (a, b) = (disp(i, j), disp(i, k));
-                for s in &shifts {
+                for s in &canvas.shifts {
                     let q = [pos[i][0] + s[0], pos[i][1] + s[1]];
                     let _ = writeln!(
                         out,
@@ -538,7 +776,7 @@ fn svg(p: &Packing) -> String {
         match ct.kind {
             ContactKind::Pair { j, .. } => {
                 let a = disp(ct.i, j);
-                for s in &shifts {
+                for s in &canvas.shifts {
                     let _ = writeln!(
                         out,
                         r#"<line x1="{:.3}" y1="{:.3}" x2="{:.3}" y2="{:.3}" stroke="black" stroke-width="1.2"/>"#,
@@ -572,11 +810,62 @@ fn svg(p: &Packing) -> String {
             }
         }
     }
-    let _ = writeln!(out, "</g>");
-    let dash = if c.is_periodic() { r#" stroke-dasharray="6,4""# } else { "" };
-    let outline_el =
-        shape_path.replace("/>", &format!(r#" fill="none" stroke="black" stroke-width="1.5"{dash}/>"#));
-    let _ = writeln!(out, "{outline_el}");
-    out.push_str("</svg>\n");
+    canvas.close(&mut out, &[]);
+    out
+}
+
+/// Fill of disks that are not crystalline in the grain picture.
+const DISORDERED_FILL: &str = "#b4b4b4";
+
+/// `#rrggbb` of hue `h` (turns, any real) at HSL saturation `s` and lightness `l`.
+fn hsl(h: f64, s: f64, l: f64) -> String {
+    let c = (1.0 - (2.0 * l - 1.0).abs()) * s;
+    let h6 = h.rem_euclid(1.0) * 6.0;
+    let x = c * (1.0 - (h6.rem_euclid(2.0) - 1.0).abs());
+    let (r, g, b) = match h6 as u32 {
+        0 => (c, x, 0.0),
+        1 => (x, c, 0.0),
+        2 => (0.0, c, x),
+        3 => (0.0, x, c),
+        4 => (x, 0.0, c),
+        _ => (c, 0.0, x),
+    };
+    let m = l - c / 2.0;
+    let byte = |v: f64| ((v + m) * 255.0).round().clamp(0.0, 255.0) as u8;
+    format!("#{:02x}{:02x}{:02x}", byte(r), byte(g), byte(b))
+}
+
+/// The grain picture: crystalline disks coloured by their lattice
+/// orientation `arg ψ6 / 6` (the hue goes once round over 60°), those in
+/// counted grains strongly, those in smaller crystalline patches pale;
+/// disks that are not crystalline grey. A caption gives the statistics.
+fn grains_svg(p: &Packing, rate: f64, stats: &GrainsOut) -> String {
+    let g = p.grains();
+    let canvas = Canvas::new(p.container);
+    let title = format!("{} disks, {}, E = {rate}, phi = {:.12}", p.disks.len(), p.container, p.phi);
+    let summary = format!(
+        "crystalline {:.3}, {} grains of >= {} disks, mean {:.1}, largest {} ({:.3} of n)",
+        stats.crystalline_fraction,
+        stats.grains,
+        g.thresholds.min_grain,
+        stats.mean_size,
+        stats.largest,
+        stats.largest_fraction
+    );
+    let mut out = String::new();
+    canvas.open(&mut out, &format!("{title}: {summary}"), 3);
+    for (i, d) in p.disks.iter().enumerate() {
+        let [re, im] = g.psi6[i];
+        let hue = (im.atan2(re) / std::f64::consts::TAU).rem_euclid(1.0);
+        let fill = match (g.crystalline[i], g.grain[i]) {
+            (false, _) => DISORDERED_FILL.to_string(),
+            (true, Some(_)) => hsl(hue, 0.85, 0.5),
+            (true, None) => hsl(hue, 0.6, 0.8),
+        };
+        canvas.disk(&mut out, d, &fill);
+    }
+    let legend =
+        "colour: lattice orientation arg(psi6)/6, the hue once round over 60 degrees; grey: not crystalline";
+    canvas.close(&mut out, &[&title, &summary, legend]);
     out
 }
