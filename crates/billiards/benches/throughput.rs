@@ -7,8 +7,10 @@
 //! E = 1 is compressed to φ = 0.8 (a dense fluid about to jam), then
 //! `REPEATS` copies of that state each process the same `BATCH` collisions
 //! (the window's velocity rescaling and growth schedule included). Reported:
-//! the median and the best of the repeats, and the median cost per collision
-//! relative to the first size.
+//! the median and the best of the repeats in wall-clock time, the median in
+//! the CPU time of the thread (Linux `schedstat`; a loaded machine inflates
+//! it much less than wall-clock time), and the median wall-clock cost per
+//! collision relative to the first size.
 
 use densest_billiards::{Container, Params, Simulation};
 use rand::SeedableRng;
@@ -28,31 +30,48 @@ fn prepared(n: usize) -> Simulation {
     sim
 }
 
+/// Nanoseconds this thread has run on a CPU (Linux `schedstat`), if known.
+fn cpu_ns() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+/// Median of a non-empty list.
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 fn main() {
     let sizes: Vec<usize> =
         std::env::args().skip(1).filter(|a| !a.starts_with('-')).filter_map(|a| a.parse().ok()).collect();
     let sizes = if sizes.is_empty() { vec![1_000, 10_000, 100_000] } else { sizes };
     println!("torus, E = 1 compressed to phi 0.8, {BATCH} collisions x {REPEATS} repeats, one thread");
-    println!("{:>8} {:>12} {:>12} {:>14} {:>10}", "n", "median M/s", "best M/s", "ns/collision", "vs first");
+    println!(
+        "{:>8} {:>12} {:>12} {:>14} {:>14} {:>10}",
+        "n", "median M/s", "best M/s", "CPU med. M/s", "ns/collision", "vs first"
+    );
     let mut first = None;
     for n in sizes {
         let base = prepared(n);
-        let mut secs: Vec<f64> = (0..REPEATS)
+        let (wall, cpu): (Vec<f64>, Vec<Option<f64>>) = (0..REPEATS)
             .map(|_| {
                 let mut sim = base.clone();
+                let c = cpu_ns();
                 let t = Instant::now();
                 sim.step(BATCH).expect("finite dynamics");
-                t.elapsed().as_secs_f64()
+                (t.elapsed().as_secs_f64(), c.zip(cpu_ns()).map(|(a, b)| (b - a) * 1e-9))
             })
-            .collect();
-        secs.sort_by(f64::total_cmp);
-        let median = secs[REPEATS / 2];
+            .unzip();
+        let rate = |s: f64| BATCH as f64 / s / 1e6;
+        let best = wall.iter().cloned().fold(f64::INFINITY, f64::min);
+        let cpu = cpu
+            .into_iter()
+            .collect::<Option<Vec<f64>>>()
+            .map_or("-".into(), |c| format!("{:.3}", rate(median(c))));
+        let median = median(wall);
         let ns = median / BATCH as f64 * 1e9;
         let rel = ns / *first.get_or_insert(ns);
-        println!(
-            "{n:>8} {:>12.3} {:>12.3} {ns:>14.0} {rel:>10.2}",
-            BATCH as f64 / median / 1e6,
-            BATCH as f64 / secs[0] / 1e6
-        );
+        println!("{n:>8} {:>12.3} {:>12.3} {cpu:>14} {ns:>14.0} {rel:>10.2}", rate(median), rate(best));
     }
 }
