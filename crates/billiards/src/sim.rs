@@ -1280,8 +1280,14 @@ mod tests {
 
     #[test]
     fn neighbour_lists_stay_exact_through_escapes_and_windows() {
-        for c in [Container::Torus { aspect: 0.8 }, Container::Hexagon, Container::Strip { aspect: 0.4 }] {
-            let params = Params { rate: 1.0, window: 3_000, ..Params::new(c, 150) };
+        let cases = [
+            (Container::Torus { aspect: 0.8 }, 0.0),
+            (Container::Hexagon, 0.0),
+            (Container::Strip { aspect: 0.4 }, 0.0),
+            (Container::Torus { aspect: 1.0 }, 0.5),
+        ];
+        for (c, enlarge) in cases {
+            let params = Params { rate: 1.0, window: 3_000, enlarge, ..Params::new(c, 150) };
             let mut sim = Simulation::new(&params, &mut ChaCha8Rng::seed_from_u64(8)).unwrap();
             check_neighbour_lists(&mut sim);
             for _ in 0..5 {
