@@ -17,7 +17,7 @@ fn ten_disks_in_the_square_json_has_the_documented_fields() {
         "--n",
         "10",
         "--seeds",
-        "3",
+        "8",
         "--rate",
         "0.01",
         "--json",
@@ -35,7 +35,8 @@ fn ten_disks_in_the_square_json_has_the_documented_fields() {
         assert!(best[key].is_u64(), "{key}");
     }
     assert!(best["elapsed_s"].is_f64());
-    assert_eq!(v["runs"].as_array().unwrap().len(), 3);
+    // About a third of the seeds reach the optimum; the issue asks for the best of 8.
+    assert_eq!(v["runs"].as_array().unwrap().len(), 8);
 }
 
 #[test]

@@ -65,7 +65,10 @@ pub mod container;
 mod sim;
 pub mod start;
 
-pub use analysis::{CONTACT_TOL, Contact, ContactKind, POLISH_MAX_N, SLP_MAX_N, analyse};
+pub use analysis::{
+    CONTACT_TOL, CRYSTAL_MIN_NEIGHBOURS, CRYSTAL_PSI6, Contact, ContactKind, GRAIN_ANGLE_DEG,
+    GrainThresholds, Grains, MIN_GRAIN, NEIGHBOUR_CUTOFF, POLISH_MAX_N, SLP_MAX_N, analyse, find_grains,
+};
 pub use container::{Container, Frame, Wall};
 pub use sim::{Progress, Simulation};
 
