@@ -203,7 +203,7 @@ struct Output {
 }
 
 /// Everything a run needs, resolved from the file and the flags.
-struct Plan {
+pub(crate) struct Plan {
     params: Params,
     seeds: u64,
     first_seed: u64,
@@ -227,7 +227,7 @@ fn parse_container(name: &str, aspect: Option<f64>) -> Result<Container> {
     Ok(c)
 }
 
-fn plan(args: &BilliardsArgs) -> Result<Plan> {
+pub(crate) fn plan(args: &BilliardsArgs) -> Result<Plan> {
     let file: RunFile = match &args.file {
         Some(p) => {
             let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;

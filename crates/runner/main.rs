@@ -75,3 +75,47 @@ fn main() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::{Path, PathBuf};
+
+    /// Every `.toml` under `dir`, subfolders included.
+    fn toml_files(dir: &Path) -> Vec<PathBuf> {
+        let mut out = Vec::new();
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                out.extend(toml_files(&path));
+            } else if path.extension().is_some_and(|e| e == "toml") {
+                out.push(path);
+            }
+        }
+        out
+    }
+
+    /// Every run file the repository ships is accepted by the command it is
+    /// written for (so a renamed shape or a moved start packing is caught).
+    #[test]
+    fn every_file_in_runs_loads() {
+        let files = toml_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("runs"));
+        assert!(files.len() > 20, "{} files", files.len());
+        for path in files {
+            let name = path.file_name().unwrap().to_string_lossy().to_string();
+            let loaded = if crate::sweep_file::is_sweep_file(&path).unwrap() {
+                crate::sweep_file::load_sweep(&path).map(drop)
+            } else if name.starts_with("billiards_") {
+                let args =
+                    crate::billiards_cmd::BilliardsArgs { file: Some(path.clone()), ..Default::default() };
+                crate::billiards_cmd::plan(&args).map(drop)
+            } else {
+                crate::cmd_run::plan(&path, &[], None, None)
+                    .and_then(|plan| crate::cmd_run::load_start(&plan))
+                    .map(drop)
+            };
+            if let Err(e) = loaded {
+                panic!("{}: {e:#}", path.display());
+            }
+        }
+    }
+}
