@@ -87,7 +87,9 @@ pub struct BilliardsArgs {
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 struct RunFile {
-    description: Option<String>,
+    /// Free text for the reader of the file; not used.
+    #[serde(rename = "description")]
+    _description: Option<String>,
     container: Option<String>,
     n: Option<usize>,
     seeds: Option<u64>,
@@ -235,7 +237,6 @@ pub(crate) fn plan(args: &BilliardsArgs) -> Result<Plan> {
         }
         None => RunFile::default(),
     };
-    let _ = &file.description;
     let name = args.container.clone().or(file.container).context("give --container (or a run file)")?;
     let container = parse_container(&name, args.aspect.or(file.aspect))?;
     let hex = args.hex.clone().or(file.hex);
