@@ -15,7 +15,7 @@ pub const SEARCH_TOLERANCE: f64 = 0.5 * CONTACT_TOLERANCE;
 /// A periodic packing of `N` copies of one shape: particle `i` sits at
 /// Cartesian position `lattice · frac[i]` with angle `angle[i]`, and every
 /// particle is repeated at all lattice translates (its own included).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Packing {
     /// Lattice basis: columns are `λ1` and `λ2`.
     pub lattice: Matrix2<f64>,
@@ -23,6 +23,20 @@ pub struct Packing {
     pub frac: Vec<Vec2>,
     /// Angles in radians.
     pub angle: Vec<f64>,
+}
+
+impl Clone for Packing {
+    fn clone(&self) -> Packing {
+        Packing { lattice: self.lattice, frac: self.frac.clone(), angle: self.angle.clone() }
+    }
+
+    /// Reuses this packing's allocations (the strain trials copy a packing
+    /// at every attempt).
+    fn clone_from(&mut self, source: &Packing) {
+        self.lattice = source.lattice;
+        self.frac.clone_from(&source.frac);
+        self.angle.clone_from(&source.angle);
+    }
 }
 
 impl Packing {
@@ -113,7 +127,7 @@ pub fn wrap_unit(f: Vec2) -> Vec2 {
 /// Everything the overlap checks of one packing need, cached: Cartesian
 /// positions, `(cos, sin)` of the angles and the lattice translations that can
 /// bring an image within reach.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Neighbourhood {
     lattice: Matrix2<f64>,
     lattice_inv: Matrix2<f64>,
@@ -122,6 +136,31 @@ pub struct Neighbourhood {
     reach2: f64,
     positions: Vec<Vec2>,
     rotations: Vec<(f64, f64)>,
+}
+
+impl Clone for Neighbourhood {
+    fn clone(&self) -> Neighbourhood {
+        let mut copy = Neighbourhood {
+            lattice: self.lattice,
+            lattice_inv: self.lattice_inv,
+            images: Vec::new(),
+            reach2: self.reach2,
+            positions: Vec::new(),
+            rotations: Vec::new(),
+        };
+        copy.clone_from(self);
+        copy
+    }
+
+    /// Reuses this cache's allocations (see [`Packing::clone_from`]).
+    fn clone_from(&mut self, source: &Neighbourhood) {
+        self.lattice = source.lattice;
+        self.lattice_inv = source.lattice_inv;
+        self.images.clone_from(&source.images);
+        self.reach2 = source.reach2;
+        self.positions.clone_from(&source.positions);
+        self.rotations.clone_from(&source.rotations);
+    }
 }
 
 impl Neighbourhood {
@@ -144,7 +183,7 @@ impl Neighbourhood {
     pub fn set_lattice(&mut self, lattice: Matrix2<f64>, circumradius: f64) {
         self.lattice = lattice;
         self.lattice_inv = lattice.try_inverse().unwrap_or_else(Matrix2::identity);
-        self.images = lattice_images(&lattice, 2.0 * circumradius);
+        lattice_images(&mut self.images, &lattice, 2.0 * circumradius);
     }
 
     /// Recomputes the cached positions from the packing.
@@ -265,17 +304,20 @@ fn first_of_pair(v: &Vec2) -> bool {
     v.x > 0.0 || (v.x == 0.0 && v.y > 0.0)
 }
 
-/// Lattice translations that can bring two points of the cell (whose
-/// fractional difference is already reduced to `[-1/2, 1/2]²`) within
-/// `reach` of each other: `Λ n` for `|n_1| ≤ reach·|λ2|/det + 1/2` and
-/// likewise for `n_2` (Cramer's rule). The zero translation comes first.
-pub fn lattice_images(lattice: &Matrix2<f64>, reach: f64) -> Vec<Vec2> {
+/// Fills `out` with the lattice translations that can bring two points of
+/// the cell (whose fractional difference is already reduced to
+/// `[-1/2, 1/2]²`) within `reach` of each other: `Λ n` for
+/// `|n_1| ≤ reach·|λ2|/det + 1/2` and likewise for `n_2` (Cramer's rule).
+/// The zero translation comes first. `out` keeps its allocation: this runs
+/// at every strain attempt.
+pub fn lattice_images(out: &mut Vec<Vec2>, lattice: &Matrix2<f64>, reach: f64) {
     let a: Vec2 = lattice.column(0).into();
     let b: Vec2 = lattice.column(1).into();
     let det = lattice.determinant().abs();
     let k1 = (reach * b.norm() / det + 0.5).ceil() as i64;
     let k2 = (reach * a.norm() / det + 0.5).ceil() as i64;
-    let mut out = vec![Vec2::zeros()];
+    out.clear();
+    out.push(Vec2::zeros());
     for n1 in -k1..=k1 {
         for n2 in -k2..=k2 {
             if n1 != 0 || n2 != 0 {
@@ -283,7 +325,6 @@ pub fn lattice_images(lattice: &Matrix2<f64>, reach: f64) -> Vec<Vec2> {
             }
         }
     }
-    out
 }
 
 #[cfg(test)]

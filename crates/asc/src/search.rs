@@ -312,6 +312,9 @@ struct Search<'a> {
     radius: f64,
     packing: Packing,
     near: Neighbourhood,
+    /// Scratch copies for the strain trials (kept to reuse their allocations).
+    trial_packing: Packing,
+    trial_near: Neighbourhood,
     best: Packing,
     best_phi: f64,
     /// Best density over all searches of this seed (for progress reports).
@@ -333,6 +336,8 @@ impl<'a> Search<'a> {
             best: start.clone(),
             best_phi: phi,
             best_phi_all: phi,
+            trial_packing: start.clone(),
+            trial_near: near.clone(),
             packing: start,
             near,
             cycles: 0,
@@ -537,18 +542,19 @@ impl<'a> Search<'a> {
         for attempt in 0..strain.attempts {
             let eps = strain.sample(max, rng);
             let deformed = (Matrix2::identity() + eps) * self.packing.lattice;
-            let mut trial = Neighbourhood::clone(&self.near);
+            let (trial, moved) = (&mut self.trial_near, &mut self.trial_packing);
+            trial.clone_from(&self.near);
             trial.set_lattice(deformed, self.radius);
-            let mut moved = self.packing.clone();
+            moved.clone_from(&self.packing);
             moved.lattice = deformed;
-            trial.set_positions(&moved);
+            trial.set_positions(moved);
             if !trial.any_overlap_within(self.shape, SEARCH_TOLERANCE) {
                 if moved.reduce() {
                     trial.set_lattice(moved.lattice, self.radius);
-                    trial.set_positions(&moved);
+                    trial.set_positions(moved);
                 }
-                self.packing = moved;
-                self.near = trial;
+                std::mem::swap(&mut self.packing, &mut self.trial_packing);
+                std::mem::swap(&mut self.near, &mut self.trial_near);
                 strain.record_success(attempt, max);
                 return;
             }
