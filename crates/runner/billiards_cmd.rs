@@ -10,7 +10,8 @@ use crate::packing_file::write_atomic;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use densest_billiards::{
-    ContactKind, Container, Disk, Observer, Packing, Params, Progress, Start, StopReason, pack, start,
+    ContactKind, Container, Disk, GrainThresholds, Grains, Observer, Packing, Params, Progress, Start,
+    StopReason, pack, start,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -405,8 +406,7 @@ struct SeedResult {
     heating: Option<f64>,
 }
 
-fn grain_stats(p: &Packing) -> GrainsOut {
-    let g = p.grains();
+fn grain_stats(g: &Grains) -> GrainsOut {
     GrainsOut {
         crystalline_fraction: g.crystalline_fraction(),
         grains: g.sizes.len(),
@@ -416,8 +416,8 @@ fn grain_stats(p: &Packing) -> GrainsOut {
     }
 }
 
-fn grain_definition(p: &Packing) -> GrainDefinition {
-    let t = p.grains().thresholds;
+fn grain_definition() -> GrainDefinition {
+    let t = GrainThresholds::default();
     GrainDefinition {
         neighbour_cutoff: t.neighbour_cutoff,
         min_neighbours: t.min_neighbours,
@@ -491,7 +491,7 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
                     pack(&plan.params, &mut rng, &mut rep).with_context(|| format!("seed {seed}"))?;
                 let elapsed_s = t.elapsed().as_secs_f64();
                 let (effective_rate, heating) = rep.meter.summary();
-                let grains = grain_stats(&packing);
+                let grains = grain_stats(&packing.grains());
                 Ok(SeedResult { seed, packing, elapsed_s, grains, effective_rate, heating })
             })
             .collect()
@@ -526,7 +526,7 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
             .collect(),
         reference: plan.reference,
         elapsed_s: elapsed,
-        grain_definition: grain_definition(&best.packing),
+        grain_definition: grain_definition(),
     };
     let json = serde_json::to_string_pretty(&out)?;
     if let Some(dir) = &args.out {
@@ -535,7 +535,7 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
         let picture = svg(&best.packing);
         write_atomic(&dir.join("best.svg"), picture.as_bytes())?;
         write_atomic(&dir.join("best.png"), &crate::picture::png(&picture)?)?;
-        let grains = grains_svg(&best.packing, plan.params.rate, &best.grains);
+        let grains = grains_svg(&best.packing, plan.params.rate);
         write_atomic(&dir.join("best_grains.svg"), grains.as_bytes())?;
         write_atomic(&dir.join("best_grains.png"), &crate::picture::png(&grains)?)?;
     }
@@ -840,8 +840,9 @@ fn hsl(h: f64, s: f64, l: f64) -> String {
 /// orientation `arg ψ6 / 6` (the hue goes once round over 60°), those in
 /// counted grains strongly, those in smaller crystalline patches pale;
 /// disks that are not crystalline grey. A caption gives the statistics.
-fn grains_svg(p: &Packing, rate: f64, stats: &GrainsOut) -> String {
+fn grains_svg(p: &Packing, rate: f64) -> String {
     let g = p.grains();
+    let stats = grain_stats(&g);
     let canvas = Canvas::new(p.container);
     let title = format!("{} disks, {}, E = {rate}, phi = {:.12}", p.disks.len(), p.container, p.phi);
     let summary = format!(
