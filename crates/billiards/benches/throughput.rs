@@ -12,29 +12,10 @@
 //! it much less than wall-clock time), and the median wall-clock cost per
 //! collision relative to the first size.
 
-use densest_billiards::{Container, Params, Simulation};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use std::time::Instant;
+mod common;
 
 const BATCH: u64 = 1_000_000;
 const REPEATS: usize = 7;
-
-fn prepared(n: usize) -> Simulation {
-    let params = Params { rate: 1.0, ..Params::new(Container::Torus { aspect: 1.0 }, n) };
-    let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let mut sim = Simulation::new(&params, &mut rng).expect("valid parameters");
-    while sim.phi() < 0.8 {
-        sim.step(n as u64).expect("finite dynamics");
-    }
-    sim
-}
-
-/// Nanoseconds this thread has run on a CPU (Linux `schedstat`), if known.
-fn cpu_ns() -> Option<f64> {
-    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    s.split_whitespace().next()?.parse().ok()
-}
 
 /// Median of a non-empty list.
 fn median(mut v: Vec<f64>) -> f64 {
@@ -53,16 +34,9 @@ fn main() {
     );
     let mut first = None;
     for n in sizes {
-        let base = prepared(n);
-        let (wall, cpu): (Vec<f64>, Vec<Option<f64>>) = (0..REPEATS)
-            .map(|_| {
-                let mut sim = base.clone();
-                let c = cpu_ns();
-                let t = Instant::now();
-                sim.step(BATCH).expect("finite dynamics");
-                (t.elapsed().as_secs_f64(), c.zip(cpu_ns()).map(|(a, b)| (b - a) * 1e-9))
-            })
-            .unzip();
+        let base = common::prepared(n);
+        let (wall, cpu): (Vec<f64>, Vec<Option<f64>>) =
+            (0..REPEATS).map(|_| common::timed(&mut base.clone(), BATCH)).unzip();
         let rate = |s: f64| BATCH as f64 / s / 1e6;
         let best = wall.iter().cloned().fold(f64::INFINITY, f64::min);
         let cpu = cpu
