@@ -227,61 +227,43 @@ pub fn search_from_random<R: Rng>(
 ) -> Outcome {
     let quench = Stage { reexpansion: 0.0, ..schedule.main.clone() };
     let paired_quench = Stage { paired_rotations: true, ..quench.clone() };
-    let (mut cycles, mut trial_moves) = (0, 0);
+    let polish = schedule.polish.as_ref();
+    // The seed's running totals: cycles and trial moves.
+    let mut totals = (0, 0);
     let mut best: Option<Search<'_>> = None;
     for q in 0..schedule.quenches.max(1) {
         let kind = schedule.starts.for_start(q);
+        let best_phi_all = best.as_ref().map(|b| b.best_phi_all);
         let start = if kind == StartKind::InvertedLattice && n >= 2 {
             // The one-particle quench that the copies are made of.
-            let mut single =
-                Search::new(shape, random_start_with(shape, 1, start_density, StartKind::Random, rng));
-            single.cycles = cycles;
-            single.trial_moves = trial_moves;
-            if let Some(b) = &best {
-                single.best_phi_all = b.best_phi_all;
-            }
-            let stopped = single.run_stage(&quench, Phase::Quench, schedule.polish.as_ref(), rng, observer);
-            cycles = single.cycles;
-            trial_moves = single.trial_moves;
+            let single = random_start_with(shape, 1, start_density, StartKind::Random, rng);
+            let mut single = Search::continuing(shape, single, totals, best_phi_all);
+            let stopped = single.run_stage(&quench, Phase::Quench, polish, rng, observer);
+            totals = (single.cycles, single.trial_moves);
             if stopped {
-                let mut b = best.unwrap_or_else(|| {
+                let b = best.unwrap_or_else(|| {
                     Search::new(shape, random_start_with(shape, n, start_density, StartKind::Random, rng))
                 });
-                b.cycles = cycles;
-                b.trial_moves = trial_moves;
-                return b.outcome(true);
+                return b.stopped_outcome(totals);
             }
             inverted_copies(shape, &single.best, n, (q / 2) % 2)
         } else {
             random_start_with(shape, n, start_density, kind, rng)
         };
         let paired = matches!(kind, StartKind::InvertedPairs | StartKind::InvertedLattice);
-        let mut state = Search::new(shape, start);
         let stage = if paired { &paired_quench } else { &quench };
-        state.cycles = cycles;
-        state.trial_moves = trial_moves;
-        if let Some(b) = &best {
-            state.best_phi_all = b.best_phi_all;
-        }
-        let stopped = state.run_stage(stage, Phase::Quench, schedule.polish.as_ref(), rng, observer);
-        cycles = state.cycles;
-        trial_moves = state.trial_moves;
-        let better = best.as_ref().is_none_or(|b| state.best_phi > b.best_phi);
-        if better {
+        let mut state = Search::continuing(shape, start, totals, best_phi_all);
+        let stopped = state.run_stage(stage, Phase::Quench, polish, rng, observer);
+        totals = (state.cycles, state.trial_moves);
+        if best.as_ref().is_none_or(|b| state.best_phi > b.best_phi) {
             best = Some(state);
         }
         if stopped {
-            let mut b = best.expect("one quench ran");
-            b.cycles = cycles;
-            b.trial_moves = trial_moves;
-            return b.outcome(true);
+            return best.expect("one quench ran").stopped_outcome(totals);
         }
     }
     let b = best.expect("one quench ran");
-    let mut state = Search::new(shape, b.best);
-    state.cycles = cycles;
-    state.trial_moves = trial_moves;
-    state.best_phi_all = b.best_phi_all;
+    let state = Search::continuing(shape, b.best, totals, Some(b.best_phi_all));
     finish(state, schedule, rng, observer)
 }
 
@@ -343,6 +325,28 @@ impl<'a> Search<'a> {
             cycles: 0,
             trial_moves: 0,
         }
+    }
+
+    /// A state from `start` that continues a seed's totals (cycles, trial
+    /// moves) and, if given, its best density so far.
+    fn continuing(
+        shape: &'a Shape,
+        start: Packing,
+        totals: (usize, u64),
+        best_phi_all: Option<f64>,
+    ) -> Search<'a> {
+        let mut state = Search::new(shape, start);
+        (state.cycles, state.trial_moves) = totals;
+        if let Some(phi) = best_phi_all {
+            state.best_phi_all = phi;
+        }
+        state
+    }
+
+    /// The outcome of a run the observer stopped, with the seed's totals.
+    fn stopped_outcome(mut self, totals: (usize, u64)) -> Outcome {
+        (self.cycles, self.trial_moves) = totals;
+        self.outcome(true)
     }
 
     fn restart_from(&mut self, mut from: Packing) {
