@@ -12,7 +12,7 @@
 //! pieces of the fat cross) also have closed-form supports, used by
 //! [`rect_rect_overlap`].
 
-use crate::edge::Vec2;
+use crate::edge::{Vec2, cross};
 
 /// A rectangle: centre, unit axis `u` (the other axis is `u` turned by a
 /// right angle) and half extents along `u` and along the other axis.
@@ -211,6 +211,17 @@ impl RectStar {
             }
         }
         Some(RectStar { center: first.center, u: first.u, halves: [halves[0], halves[1]] })
+    }
+
+    /// Whether `p` lies inside one of the rectangles by more than `tol` on
+    /// both axes (then more than `tol` from the union's boundary).
+    #[inline(always)]
+    pub(crate) fn contains_deep(&self, p: Vec2, tol: f64) -> bool {
+        let d = p - self.center;
+        let x = d.dot(&self.u).abs() + tol;
+        let y = cross(self.u, d).abs() + tol;
+        let [p0, p1] = self.halves;
+        (x < p0.x && y < p0.y) | (x < p1.x && y < p1.y)
     }
 }
 

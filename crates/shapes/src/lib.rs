@@ -19,6 +19,7 @@ pub mod edge;
 mod error;
 pub mod families;
 mod hull;
+mod interior;
 mod intersect;
 mod overlap;
 mod placed;

@@ -17,7 +17,11 @@
 //! 4. anything else: two shapes whose hulls are triangles (concave and
 //!    spiked curved triangles) with centroids far apart → apart if the
 //!    triangles are, along the normal of either that faces the other
-//!    ([`crate::hull`]); then every pair of edges (segment, arc, spike)
+//!    ([`crate::hull`]); then a corner of either shape (vertex or spike
+//!    tip) deeper than the tolerance inside the other, for shapes whose
+//!    interior has a closed form (fat cross, convex polygons, concave and
+//!    spiked curved triangles, crescents: [`crate::interior`]) → overlap;
+//!    then every pair of edges (segment, arc, spike)
 //!    whose bounding circles and chord rectangles meet is tested for a
 //!    proper crossing; a crossing within the tolerance of an edge's end is
 //!    resolved by testing how deep those end points lie in the other shape;
@@ -31,6 +35,7 @@ use crate::convex::{Motion, rect_rect_overlap, rect_star_overlap, sat_overlap};
 use crate::convex_arcs::convex_arcs_overlap;
 use crate::edge::{Vec2, cross};
 use crate::hull::hulls_apart;
+use crate::interior::corner_inside;
 use crate::intersect::edge_distance;
 use crate::placed::Placed;
 use crate::shape::{Collider, Shape};
@@ -138,7 +143,7 @@ pub fn overlaps_within(a: &Shape, b: &Shape, b_in_a: &Pose, relative_tolerance: 
             (Some(x), Some(y)) => convex_arcs_overlap(x, y, &m, tol),
             _ => match (&a.hull, &b.hull) {
                 (Some(x), Some(y)) if d2 >= far * far && hulls_apart(x, y, &m, tol) => false,
-                _ => general_overlap(a, b, &m, tol),
+                _ => corner_inside(a, b, &m, tol) || general_overlap(a, b, &m, tol),
             },
         },
     }

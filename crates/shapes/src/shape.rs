@@ -6,6 +6,7 @@ use crate::convex_arcs::ConvexArcs;
 use crate::edge::{Arc, Edge, Segment, Vec2, cross};
 use crate::error::ShapeError;
 use crate::hull::Hull;
+use crate::interior::Interior;
 use crate::intersect::{edge_distance, edge_intersections};
 use crate::placed::Placed;
 use std::f64::consts::PI;
@@ -68,6 +69,10 @@ pub struct Shape {
     pub(crate) convex_arcs: Option<ConvexArcs>,
     /// A convex polygon containing the shape, when no arc bulges outward.
     pub(crate) hull: Option<Hull>,
+    /// The interior in closed form, when the shape has one.
+    pub(crate) interior: Option<Interior>,
+    /// Boundary vertices and spike tips, farthest from the centroid first.
+    pub(crate) corners: Vec<Vec2>,
 }
 
 impl Shape {
@@ -162,6 +167,8 @@ impl Shape {
             rect_star: None,
             convex_arcs: None,
             hull: None,
+            interior: None,
+            corners: Vec::new(),
         };
         shape.pieces = monotone_pieces(&shape.boundary);
         for (k, s) in shape.spikes.iter().enumerate() {
@@ -210,6 +217,10 @@ impl Shape {
         } else {
             Collider::General
         };
+        shape.interior = Interior::new(&shape.boundary, shape.rect_star.as_ref());
+        shape.corners =
+            shape.boundary.iter().map(Edge::from).chain(shape.spikes.iter().map(|s| s.to)).collect();
+        shape.corners.sort_by(|p, q| p.norm().total_cmp(&q.norm()).reverse());
         Ok(shape)
     }
 
