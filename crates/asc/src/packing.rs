@@ -214,35 +214,52 @@ impl Neighbourhood {
     #[inline]
     fn base_displacement(&self, from: Vec2, to: Vec2) -> Vec2 {
         let mut f = self.lattice_inv * (to - from);
-        f.x -= f.x.round();
-        f.y -= f.y.round();
+        f.x -= nearest_integer(f.x);
+        f.y -= nearest_integer(f.y);
         self.lattice * f
     }
 
     /// Calls `f(pose)` with the pose, in the frame of a body at `(p, c, s)`,
     /// of every image of the body at `(pj, cj, sj)` within reach, until `f`
-    /// returns true (then returns true). For a body's own images (`own`) the
-    /// zero translation is skipped, and with `half` only one of each `±n`.
+    /// returns true; returns the index of that image. For a body's own images
+    /// (`own`) the zero translation is skipped, and with `half` only one of
+    /// each `±n`. Image `skip` (already tested by the caller) is skipped too.
     #[inline]
-    fn any_image(
+    fn first_image(
         &self,
         (p, c, s): (Vec2, f64, f64),
         (pj, cj, sj): (Vec2, f64, f64),
         own: bool,
         half: bool,
+        skip: Option<usize>,
         mut f: impl FnMut(Pose) -> bool,
-    ) -> bool {
+    ) -> Option<usize> {
         let base = self.base_displacement(p, pj);
         for (k, img) in self.images.iter().enumerate() {
-            if own && (k == 0 || (half && !first_of_pair(img))) {
+            if own && (k == 0 || (half && !first_of_pair(img))) || skip == Some(k) {
                 continue;
             }
             let d = base + img;
             if d.norm_squared() < self.reach2 && f(Pose::relative(Vec2::zeros(), c, s, d, cj, sj)) {
-                return true;
+                return Some(k);
             }
         }
-        false
+        None
+    }
+
+    /// Whether image `k` of the body at `(pj, cj, sj)` is within reach of the
+    /// body at `(p, c, s)` and overlaps it.
+    fn image_overlaps(
+        &self,
+        shape: &Shape,
+        tolerance: f64,
+        (p, c, s): (Vec2, f64, f64),
+        (pj, cj, sj): (Vec2, f64, f64),
+        k: usize,
+    ) -> bool {
+        let d = self.base_displacement(p, pj) + self.images[k];
+        d.norm_squared() < self.reach2
+            && overlaps_within(shape, shape, &Pose::relative(Vec2::zeros(), c, s, d, cj, sj), tolerance)
     }
 
     fn body(&self, i: usize) -> (Vec2, f64, f64) {
@@ -252,15 +269,45 @@ impl Neighbourhood {
     /// Whether particle `i`, placed at `(p, c, s)` instead of its cached
     /// pose, overlaps any particle or periodic image (its own included), at
     /// the search's [`SEARCH_TOLERANCE`].
-    #[inline]
     pub fn particle_overlaps(&self, shape: &Shape, i: usize, p: Vec2, c: f64, s: f64) -> bool {
+        self.particle_overlaps_from(shape, i, p, c, s, &mut Blocker::default())
+    }
+
+    /// [`Neighbourhood::particle_overlaps`], trying the pair in `blocker`
+    /// first and recording there the pair found overlapping. The answer is
+    /// the same; only the order of the tests changes.
+    #[inline]
+    pub fn particle_overlaps_from(
+        &self,
+        shape: &Shape,
+        i: usize,
+        p: Vec2,
+        c: f64,
+        s: f64,
+        blocker: &mut Blocker,
+    ) -> bool {
         let moved = (p, c, s);
-        (0..self.positions.len()).any(|j| {
-            let other = if j == i { moved } else { self.body(j) };
-            self.any_image(moved, other, j == i, false, |pose| {
+        let n = self.positions.len();
+        let other = |j: usize| if j == i { moved } else { self.body(j) };
+        let hint = blocker
+            .pair
+            .filter(|&(bi, j, k)| bi == i && j < n && k < self.images.len() && (j != i || k != 0));
+        if let Some((_, j, k)) = hint
+            && self.image_overlaps(shape, SEARCH_TOLERANCE, moved, other(j), k)
+        {
+            return true;
+        }
+        for j in 0..n {
+            let skip = hint.filter(|h| h.1 == j).map(|h| h.2);
+            let found = self.first_image(moved, other(j), j == i, false, skip, |pose| {
                 overlaps_within(shape, shape, &pose, SEARCH_TOLERANCE)
-            })
-        })
+            });
+            if let Some(k) = found {
+                blocker.pair = Some((i, j, k));
+                return true;
+            }
+        }
+        false
     }
 
     /// Whether any pair of particles (or any particle and an image of
@@ -273,14 +320,33 @@ impl Neighbourhood {
     /// (relative to the circumradius); the search checks with
     /// [`SEARCH_TOLERANCE`].
     pub fn any_overlap_within(&self, shape: &Shape, tolerance: f64) -> bool {
+        self.any_overlap_from(shape, tolerance, &mut Blocker::default())
+    }
+
+    /// [`Neighbourhood::any_overlap_within`], trying the pair in `blocker`
+    /// first and recording there the pair found overlapping.
+    pub fn any_overlap_from(&self, shape: &Shape, tolerance: f64, blocker: &mut Blocker) -> bool {
         let n = self.positions.len();
-        (0..n).any(|i| {
-            (i..n).any(|j| {
-                self.any_image(self.body(i), self.body(j), i == j, false, |pose| {
+        let hint =
+            blocker.pair.filter(|&(i, j, k)| i <= j && j < n && k < self.images.len() && (i != j || k != 0));
+        if let Some((i, j, k)) = hint
+            && self.image_overlaps(shape, tolerance, self.body(i), self.body(j), k)
+        {
+            return true;
+        }
+        for i in 0..n {
+            for j in i..n {
+                let skip = hint.filter(|h| (h.0, h.1) == (i, j)).map(|h| h.2);
+                let found = self.first_image(self.body(i), self.body(j), i == j, false, skip, |pose| {
                     overlaps_within(shape, shape, &pose, tolerance)
-                })
-            })
-        })
+                });
+                if let Some(k) = found {
+                    blocker.pair = Some((i, j, k));
+                    return true;
+                }
+            }
+        }
+        false
     }
 
     /// Calls `f(i, j, pose)` for every pair within reach (each unordered pair
@@ -290,13 +356,34 @@ impl Neighbourhood {
         let n = self.positions.len();
         for i in 0..n {
             for j in i..n {
-                self.any_image(self.body(i), self.body(j), i == j, true, |pose| {
+                self.first_image(self.body(i), self.body(j), i == j, true, None, |pose| {
                     f(i, j, pose);
                     false
                 });
             }
         }
     }
+}
+
+/// The pair that made the last overlap test fail: particle `i` against
+/// image `k` (an index into the neighbourhood's image list) of particle `j`.
+/// A trial that fails usually fails on the same pair again, so the next test
+/// tries it first and then skips it; a stale entry only costs one test.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Blocker {
+    pair: Option<(usize, usize, usize)>,
+}
+
+/// `x.round()`, inlined. `f64::round` is a library call on the baseline
+/// x86-64 target, and this runs twice per pair tested: adding and
+/// subtracting 1.5 · 2⁵² rounds to the nearest integer in the FPU (exact for
+/// |x| < 2⁵¹), and only exact halves, where that rounds to even, go to the
+/// library call.
+#[inline]
+fn nearest_integer(x: f64) -> f64 {
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    let r = (x + SHIFT) - SHIFT;
+    if x.abs() < 2_251_799_813_685_248.0 && (x - r).abs() != 0.5 { r } else { x.round() }
 }
 
 /// Of the two self-images `±v`, whether `v` is the one to keep.
@@ -330,6 +417,28 @@ pub fn lattice_images(out: &mut Vec<Vec2>, lattice: &Matrix2<f64>, reach: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nearest_integer_is_round() {
+        for x in [
+            0.0,
+            0.3,
+            -0.3,
+            0.7,
+            -0.7,
+            0.49999999999999994,
+            1.5000000000000002,
+            -2.6,
+            1e6 + 0.25,
+            3e15 + 1.0,
+            1e300,
+        ] {
+            assert_eq!(nearest_integer(x), x.round(), "{x}");
+        }
+        for x in [0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 1e15 + 0.5] {
+            assert_eq!(nearest_integer(x), x.round(), "{x}");
+        }
+    }
 
     #[test]
     fn reduction_keeps_the_lattice_and_the_particles() {

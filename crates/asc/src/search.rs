@@ -6,7 +6,7 @@
 //! ([`crate::polish()`]).
 
 use crate::moves::{MoveSizes, StrainStep};
-use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE};
+use crate::packing::{Blocker, Neighbourhood, Packing, SEARCH_TOLERANCE};
 use crate::polish::{Polish, polish};
 use crate::start::{StartKind, inverted_copies, random_start_with};
 use densest_shapes::{Shape, Vec2};
@@ -303,6 +303,10 @@ struct Search<'a> {
     best_phi_all: f64,
     cycles: usize,
     trial_moves: u64,
+    /// Per particle, the pair that blocked its last rejected movement.
+    move_blockers: Vec<Blocker>,
+    /// The pair that made the last strain attempt fail.
+    strain_blocker: Blocker,
 }
 
 impl<'a> Search<'a> {
@@ -320,8 +324,10 @@ impl<'a> Search<'a> {
             best_phi_all: phi,
             trial_packing: start.clone(),
             trial_near: near.clone(),
+            move_blockers: vec![Blocker::default(); start.len()],
             packing: start,
             near,
+            strain_blocker: Blocker::default(),
             cycles: 0,
             trial_moves: 0,
         }
@@ -494,7 +500,14 @@ impl<'a> Search<'a> {
                     let dtheta = sizes.rotation * (2.0 * rng.random::<f64>() - 1.0);
                     let angle = self.packing.angle[i] + dtheta;
                     let (s2, c2) = angle.sin_cos();
-                    let ok = !self.near.particle_overlaps(self.shape, i, p, c2, s2);
+                    let ok = !self.near.particle_overlaps_from(
+                        self.shape,
+                        i,
+                        p,
+                        c2,
+                        s2,
+                        &mut self.move_blockers[i],
+                    );
                     sizes.record_rotation(ok);
                     if ok {
                         self.packing.angle[i] = angle.rem_euclid(std::f64::consts::TAU);
@@ -504,7 +517,8 @@ impl<'a> Search<'a> {
                     let step = Vec2::new(2.0 * rng.random::<f64>() - 1.0, 2.0 * rng.random::<f64>() - 1.0)
                         * sizes.translation;
                     let q = p + step;
-                    let ok = !self.near.particle_overlaps(self.shape, i, q, c, s);
+                    let ok =
+                        !self.near.particle_overlaps_from(self.shape, i, q, c, s, &mut self.move_blockers[i]);
                     sizes.record_translation(ok);
                     if ok {
                         let inv = self.packing.lattice.try_inverse().unwrap_or_else(Matrix2::identity);
@@ -527,11 +541,11 @@ impl<'a> Search<'a> {
         let (ai, aj) = (self.packing.angle[i] + dtheta, self.packing.angle[j] + dtheta);
         let (si2, ci2) = ai.sin_cos();
         let (sj2, cj2) = aj.sin_cos();
-        if self.near.particle_overlaps(self.shape, i, pi, ci2, si2) {
+        if self.near.particle_overlaps_from(self.shape, i, pi, ci2, si2, &mut self.move_blockers[i]) {
             return false;
         }
         self.near.set_particle(i, pi, ci2, si2);
-        if self.near.particle_overlaps(self.shape, j, pj, cj2, sj2) {
+        if self.near.particle_overlaps_from(self.shape, j, pj, cj2, sj2, &mut self.move_blockers[j]) {
             self.near.set_particle(i, pi, ci, si);
             return false;
         }
@@ -552,7 +566,7 @@ impl<'a> Search<'a> {
             moved.clone_from(&self.packing);
             moved.lattice = deformed;
             trial.set_positions(moved);
-            if !trial.any_overlap_within(self.shape, SEARCH_TOLERANCE) {
+            if !trial.any_overlap_from(self.shape, SEARCH_TOLERANCE, &mut self.strain_blocker) {
                 if moved.reduce() {
                     trial.set_lattice(moved.lattice, self.radius);
                     trial.set_positions(moved);
