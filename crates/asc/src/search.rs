@@ -426,7 +426,7 @@ impl<'a> Search<'a> {
             let phi = self.packing.density(self.area);
             if phi > self.best_phi {
                 self.best_phi = phi;
-                self.best = self.packing.clone();
+                self.best.clone_from(&self.packing);
             }
             self.best_phi_all = self.best_phi_all.max(self.best_phi);
             let progress = Progress {
