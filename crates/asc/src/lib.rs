@@ -35,7 +35,7 @@ mod search;
 mod start;
 
 pub use moves::{MoveSizes, StrainStep};
-pub use packing::{Blocker, Neighbourhood, Packing, SEARCH_TOLERANCE, lattice_images, wrap_unit};
+pub use packing::{Blocker, Neighbourhood, Packing, SEARCH_TOLERANCE, wrap_unit};
 pub use polish::{Polish, Polished, polish};
 pub use search::{
     Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, Silent, Stage, search,

@@ -131,8 +131,13 @@ pub fn wrap_unit(f: Vec2) -> Vec2 {
 pub struct Neighbourhood {
     lattice: Matrix2<f64>,
     lattice_inv: Matrix2<f64>,
-    /// Lattice translations `Λ n` with `|n_k| ≤ K_k`, the zero one first.
+    /// Which lattice translations can bring an image within reach.
+    range: ImageRange,
+    /// Those translations in [`ImageRange::get`]'s order, the zero one first.
     images: Vec<Vec2>,
+    /// False after a strain trial settled by its first test
+    /// ([`Neighbourhood::strained_overlaps`]), which leaves `images` stale.
+    images_ready: bool,
     reach2: f64,
     positions: Vec<Vec2>,
     rotations: Vec<(f64, f64)>,
@@ -143,7 +148,9 @@ impl Clone for Neighbourhood {
         let mut copy = Neighbourhood {
             lattice: self.lattice,
             lattice_inv: self.lattice_inv,
+            range: self.range,
             images: Vec::new(),
+            images_ready: self.images_ready,
             reach2: self.reach2,
             positions: Vec::new(),
             rotations: Vec::new(),
@@ -156,7 +163,9 @@ impl Clone for Neighbourhood {
     fn clone_from(&mut self, source: &Neighbourhood) {
         self.lattice = source.lattice;
         self.lattice_inv = source.lattice_inv;
+        self.range = source.range;
         self.images.clone_from(&source.images);
+        self.images_ready = source.images_ready;
         self.reach2 = source.reach2;
         self.positions.clone_from(&source.positions);
         self.rotations.clone_from(&source.rotations);
@@ -169,7 +178,9 @@ impl Neighbourhood {
         let mut n = Neighbourhood {
             lattice: packing.lattice,
             lattice_inv: Matrix2::identity(),
+            range: ImageRange::new(&packing.lattice, 2.0 * circumradius),
             images: Vec::new(),
+            images_ready: false,
             reach2: 4.0 * circumradius * circumradius,
             positions: (0..packing.len()).map(|i| packing.position(i)).collect(),
             rotations: packing.angle.iter().map(|a| (a.cos(), a.sin())).collect(),
@@ -181,9 +192,16 @@ impl Neighbourhood {
     /// Switches to another lattice (particles follow in fractional terms:
     /// call [`Neighbourhood::set_positions`] afterwards).
     pub fn set_lattice(&mut self, lattice: Matrix2<f64>, circumradius: f64) {
+        self.set_lattice_only(lattice, circumradius);
+        self.range.fill(&mut self.images);
+        self.images_ready = true;
+    }
+
+    /// [`Neighbourhood::set_lattice`] without the image list.
+    fn set_lattice_only(&mut self, lattice: Matrix2<f64>, circumradius: f64) {
         self.lattice = lattice;
         self.lattice_inv = lattice.try_inverse().unwrap_or_else(Matrix2::identity);
-        lattice_images(&mut self.images, &lattice, 2.0 * circumradius);
+        self.range = ImageRange::new(&lattice, 2.0 * circumradius);
     }
 
     /// Recomputes the cached positions from the packing.
@@ -234,6 +252,7 @@ impl Neighbourhood {
         skip: Option<usize>,
         mut f: impl FnMut(Pose) -> bool,
     ) -> Option<usize> {
+        debug_assert!(self.images_ready, "image list used after a strain trial left it stale");
         let base = self.base_displacement(p, pj);
         for (k, img) in self.images.iter().enumerate() {
             if own && (k == 0 || (half && !first_of_pair(img))) || skip == Some(k) {
@@ -257,7 +276,7 @@ impl Neighbourhood {
         (pj, cj, sj): (Vec2, f64, f64),
         k: usize,
     ) -> bool {
-        let d = self.base_displacement(p, pj) + self.images[k];
+        let d = self.base_displacement(p, pj) + self.range.get(k);
         d.norm_squared() < self.reach2
             && overlaps_within(shape, shape, &Pose::relative(Vec2::zeros(), c, s, d, cj, sj), tolerance)
     }
@@ -289,9 +308,8 @@ impl Neighbourhood {
         let moved = (p, c, s);
         let n = self.positions.len();
         let other = |j: usize| if j == i { moved } else { self.body(j) };
-        let hint = blocker
-            .pair
-            .filter(|&(bi, j, k)| bi == i && j < n && k < self.images.len() && (j != i || k != 0));
+        let hint =
+            blocker.pair.filter(|&(bi, j, k)| bi == i && j < n && k < self.range.len() && (j != i || k != 0));
         if let Some((_, j, k)) = hint
             && self.image_overlaps(shape, SEARCH_TOLERANCE, moved, other(j), k)
         {
@@ -326,14 +344,62 @@ impl Neighbourhood {
     /// [`Neighbourhood::any_overlap_within`], trying the pair in `blocker`
     /// first and recording there the pair found overlapping.
     pub fn any_overlap_from(&self, shape: &Shape, tolerance: f64, blocker: &mut Blocker) -> bool {
-        let n = self.positions.len();
-        let hint =
-            blocker.pair.filter(|&(i, j, k)| i <= j && j < n && k < self.images.len() && (i != j || k != 0));
+        let hint = self.hint(blocker);
         if let Some((i, j, k)) = hint
             && self.image_overlaps(shape, tolerance, self.body(i), self.body(j), k)
         {
             return true;
         }
+        self.scan_for_overlap(shape, tolerance, blocker, hint)
+    }
+
+    /// Makes this cache that of `source` strained to `packing.lattice`, with
+    /// the fractional positions of `packing`, and tells whether any pair
+    /// overlaps, as [`Neighbourhood::any_overlap_from`]. Most strain trials
+    /// near jamming fail on the blocker's pair; those skip building the image
+    /// list, and the cache must then not be used until the next call or
+    /// [`Neighbourhood::set_lattice`].
+    pub fn strained_overlaps(
+        &mut self,
+        source: &Neighbourhood,
+        packing: &Packing,
+        circumradius: f64,
+        (shape, tolerance): (&Shape, f64),
+        blocker: &mut Blocker,
+    ) -> bool {
+        self.reach2 = source.reach2;
+        self.positions.resize(packing.len(), Vec2::zeros());
+        self.rotations.clone_from(&source.rotations);
+        self.set_lattice_only(packing.lattice, circumradius);
+        self.set_positions(packing);
+        let hint = self.hint(blocker);
+        if let Some((i, j, k)) = hint
+            && self.image_overlaps(shape, tolerance, self.body(i), self.body(j), k)
+        {
+            self.images_ready = false;
+            return true;
+        }
+        self.range.fill(&mut self.images);
+        self.images_ready = true;
+        self.scan_for_overlap(shape, tolerance, blocker, hint)
+    }
+
+    /// The blocker's pair, if it is one of this cache's pairs.
+    fn hint(&self, blocker: &Blocker) -> Option<(usize, usize, usize)> {
+        let n = self.positions.len();
+        blocker.pair.filter(|&(i, j, k)| i <= j && j < n && k < self.range.len() && (i != j || k != 0))
+    }
+
+    /// Tests every pair but the `hint`ed one, and records an overlapping
+    /// pair in `blocker`.
+    fn scan_for_overlap(
+        &self,
+        shape: &Shape,
+        tolerance: f64,
+        blocker: &mut Blocker,
+        hint: Option<(usize, usize, usize)>,
+    ) -> bool {
+        let n = self.positions.len();
         for i in 0..n {
             for j in i..n {
                 let skip = hint.filter(|h| (h.0, h.1) == (i, j)).map(|h| h.2);
@@ -391,24 +457,64 @@ fn first_of_pair(v: &Vec2) -> bool {
     v.x > 0.0 || (v.x == 0.0 && v.y > 0.0)
 }
 
-/// Fills `out` with the lattice translations that can bring two points of
-/// the cell (whose fractional difference is already reduced to
-/// `[-1/2, 1/2]²`) within `reach` of each other: `Λ n` for
-/// `|n_1| ≤ reach·|λ2|/det + 1/2` and likewise for `n_2` (Cramer's rule).
-/// The zero translation comes first. `out` keeps its allocation: this runs
-/// at every strain attempt.
-pub fn lattice_images(out: &mut Vec<Vec2>, lattice: &Matrix2<f64>, reach: f64) {
-    let a: Vec2 = lattice.column(0).into();
-    let b: Vec2 = lattice.column(1).into();
-    let det = lattice.determinant().abs();
-    let k1 = (reach * b.norm() / det + 0.5).ceil() as i64;
-    let k2 = (reach * a.norm() / det + 0.5).ceil() as i64;
-    out.clear();
-    out.push(Vec2::zeros());
-    for n1 in -k1..=k1 {
-        for n2 in -k2..=k2 {
-            if n1 != 0 || n2 != 0 {
-                out.push(a * n1 as f64 + b * n2 as f64);
+/// The lattice translations that can bring two points of the cell (whose
+/// fractional difference is already reduced to `[-1/2, 1/2]²`) within
+/// `reach` of each other: `Λ n` for `|n_1| ≤ K_1 = ⌈reach·|λ2|/det + 1/2⌉`
+/// and likewise for `n_2` (Cramer's rule).
+#[derive(Clone, Copy, Debug)]
+struct ImageRange {
+    a: Vec2,
+    b: Vec2,
+    k1: usize,
+    k2: usize,
+}
+
+impl ImageRange {
+    fn new(lattice: &Matrix2<f64>, reach: f64) -> ImageRange {
+        let a: Vec2 = lattice.column(0).into();
+        let b: Vec2 = lattice.column(1).into();
+        let det = lattice.determinant().abs();
+        let k1 = (reach * b.norm() / det + 0.5).ceil() as usize;
+        let k2 = (reach * a.norm() / det + 0.5).ceil() as usize;
+        ImageRange { a, b, k1, k2 }
+    }
+
+    /// How many translations.
+    fn len(&self) -> usize {
+        (2 * self.k1 + 1) * (2 * self.k2 + 1)
+    }
+
+    /// Translation `k`: the zero one first, then `n_1` from `−K_1` and, for
+    /// each, `n_2` from `−K_2`, the zero one left out.
+    #[inline]
+    fn get(&self, k: usize) -> Vec2 {
+        if k == 0 {
+            return Vec2::zeros();
+        }
+        let width = 2 * self.k2 + 1;
+        let centre = self.k1 * width + self.k2;
+        let slot = if k > centre { k } else { k - 1 };
+        let n1 = (slot / width) as i64 - self.k1 as i64;
+        let n2 = (slot % width) as i64 - self.k2 as i64;
+        self.translation(n1, n2)
+    }
+
+    #[inline]
+    fn translation(&self, n1: i64, n2: i64) -> Vec2 {
+        self.a * n1 as f64 + self.b * n2 as f64
+    }
+
+    /// All translations in [`ImageRange::get`]'s order. `out` keeps its
+    /// allocation: this runs at strain attempts.
+    fn fill(&self, out: &mut Vec<Vec2>) {
+        let (k1, k2) = (self.k1 as i64, self.k2 as i64);
+        out.clear();
+        out.push(Vec2::zeros());
+        for n1 in -k1..=k1 {
+            for n2 in -k2..=k2 {
+                if n1 != 0 || n2 != 0 {
+                    out.push(self.translation(n1, n2));
+                }
             }
         }
     }
@@ -417,6 +523,46 @@ pub fn lattice_images(out: &mut Vec<Vec2>, lattice: &Matrix2<f64>, reach: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn strain_trials_answer_as_a_fresh_check() {
+        use rand::{Rng, SeedableRng};
+        let shape = densest_shapes::families::moon(-0.5).unwrap();
+        let radius = shape.circumradius();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let start = crate::start::random_start(&shape, 3, 0.6, &mut rng);
+        let near = Neighbourhood::new(&start, radius);
+        let (mut trial, mut blocker) = (near.clone(), Blocker::default());
+        let mut overlapping = 0;
+        for _ in 0..400 {
+            let mut strained = start.clone();
+            let eps = Matrix2::new(rng.random_range(-0.2..0.05), 0.0, 0.0, rng.random_range(-0.2..0.05));
+            strained.lattice = (Matrix2::identity() + eps) * start.lattice;
+            let fresh = Neighbourhood::new(&strained, radius).any_overlap_within(&shape, SEARCH_TOLERANCE);
+            let found =
+                trial.strained_overlaps(&near, &strained, radius, (&shape, SEARCH_TOLERANCE), &mut blocker);
+            assert_eq!(found, fresh);
+            overlapping += usize::from(found);
+        }
+        assert!(overlapping > 50 && overlapping < 350, "{overlapping} of 400 overlap");
+    }
+
+    #[test]
+    fn image_k_is_the_kth_of_the_list() {
+        for lattice in [
+            Matrix2::from_columns(&[Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)]),
+            Matrix2::from_columns(&[Vec2::new(3.2, 0.05), Vec2::new(-0.2, 0.9)]),
+            Matrix2::from_columns(&[Vec2::new(0.7, 0.3), Vec2::new(4.1, -2.2)]),
+        ] {
+            let range = ImageRange::new(&lattice, 2.3);
+            let mut list = Vec::new();
+            range.fill(&mut list);
+            assert_eq!(list.len(), range.len());
+            for (k, v) in list.iter().enumerate() {
+                assert_eq!(range.get(k), *v, "image {k}");
+            }
+        }
+    }
 
     #[test]
     fn nearest_integer_is_round() {
