@@ -1,55 +1,102 @@
-//! The convex hull of a shape that has one with three vertices (the concave
-//! and spiked curved triangles: the triangle of their tips), and a cheap
-//! proof that two such shapes are apart.
+//! The convex hull of a shape, when it is a polygon (no boundary arc bulges
+//! outward: the concave and spiked curved triangles, the fat cross, convex
+//! polygons) or a circular segment (a crescent: its outer arc closed by the
+//! chord), and a cheap proof that two shapes are apart.
 //!
 //! With no counter-clockwise arc, a shape lies in the convex hull of its
 //! vertices and spike tips (an inward arc stays on the inner side of its
-//! chord). Two shapes are apart when their hulls are, by at least the
-//! touching tolerance, along an edge normal of either hull. Only the normal
-//! of each triangle that faces the other's centroid most is tried: for the
-//! equilateral triangles of the families and centroids within the sum of
-//! circumradii it is the only one that can separate them, and any normal
-//! that does is a proof. On the bench's uniform poses this settles about
-//! half of the concave and spiked curved-triangle pairs, in place of the
-//! edge-pair path. Larger hulls (an octagon, the octagon around a fat cross)
-//! are left out: there the test costs more than it saves (measured).
+//! chord); a crescent lies in the segment its outer arc cuts off the disk.
+//! Two shapes are apart when their hulls are, by at least the touching
+//! tolerance, along a direction; one is tried per hull: the polygon's edge
+//! normal that faces the other's centroid most, or for a circular segment
+//! the direction from its circle's centre to the other's centroid when that
+//! direction meets the arc, else its chord's normal. Any direction that
+//! separates is a proof; these are cheap ones. Polygons of up to eight
+//! vertices are kept in fixed arrays, centrally symmetric ones (the octagon,
+//! the fat cross's octagon) by half.
 
 use crate::convex::Motion;
 use crate::edge::{Edge, Vec2, cross};
 
-/// A triangle containing a shape: its vertices and its edges' outward unit
-/// normals `n` with offsets `h` (`n·p ≤ h` over the triangle).
+/// A convex region containing a shape.
 #[derive(Clone, Debug)]
-pub(crate) struct Hull {
-    vertices: [Vec2; 3],
-    normals: [Vec2; 3],
-    offsets: [f64; 3],
+pub(crate) enum Hull {
+    /// A triangle.
+    Triangle(Polygon<3>),
+    /// A convex polygon of four to eight vertices.
+    Polygon(Polygon<8>),
+    /// A centrally symmetric convex polygon of four to eight vertices.
+    Symmetric(Symmetric),
+    /// A circular segment.
+    Segment(Cap),
 }
 
-impl Hull {
-    /// The hull of the shape with these boundary edges and spikes, when no
-    /// boundary arc bulges outward and the hull is a triangle.
-    pub(crate) fn new(boundary: &[Edge], spikes: &[Edge]) -> Option<Hull> {
-        if boundary.iter().any(|e| matches!(e, Edge::Arc(a) if a.ccw)) {
+/// A convex polygon of at most `N` vertices, counter-clockwise (the last
+/// repeated to fill the arrays, which changes no support), and its edges'
+/// outward unit normals `n` with offsets `h` (`n·p ≤ h` over the polygon).
+/// Fixed sizes, so that the loops over them unroll.
+#[derive(Clone, Debug)]
+pub(crate) struct Polygon<const N: usize> {
+    vertices: [Vec2; N],
+    normals: [Vec2; N],
+    offsets: [f64; N],
+}
+
+/// A centrally symmetric convex polygon by its first half (the other half
+/// is the negation): half the work.
+#[derive(Clone, Debug)]
+pub(crate) struct Symmetric(Polygon<4>);
+
+/// The part of a disk on one side of a chord: the convex hull of the
+/// counter-clockwise arc from `from` to `to` about `center`, whose
+/// directions from the centre run from `from − center` to `to − center`;
+/// `normal` is the chord's outward unit normal and `offset` its support.
+#[derive(Clone, Debug)]
+pub(crate) struct Cap {
+    center: Vec2,
+    radius: f64,
+    from: Vec2,
+    to: Vec2,
+    normal: Vec2,
+    offset: f64,
+}
+
+/// What the separation test reads of a hull.
+trait Support {
+    /// The direction `n` to try against a shape whose centroid is at `t`,
+    /// and the hull's support `h` along it (`n·p ≤ h` over the hull).
+    fn facing(&self, t: Vec2) -> (Vec2, f64);
+    /// Smallest `w·p` over the hull (`w` a unit vector).
+    fn lowest(&self, w: Vec2) -> f64;
+}
+
+impl<const N: usize> Polygon<N> {
+    /// The first `count` vertices of the counter-clockwise convex polygon
+    /// `vertices` and the normals of the edges from them, if they fit.
+    fn new(vertices: &[Vec2], count: usize) -> Option<Polygon<N>> {
+        let n = vertices.len();
+        if count > N {
             return None;
         }
-        let points = convex_hull(boundary.iter().chain(spikes).flat_map(|e| [e.from(), e.to()]).collect());
-        let vertices: [Vec2; 3] = points.try_into().ok()?;
-        let normals = [0, 1, 2].map(|i| {
-            let d = vertices[(i + 1) % 3] - vertices[i];
+        let at = |i: usize| vertices[i.min(count - 1)];
+        let normals = std::array::from_fn(|i| {
+            let d = vertices[(i.min(count - 1) + 1) % n] - at(i);
             Vec2::new(d.y, -d.x).normalize()
         });
-        let offsets = normals.map(|n| vertices.iter().map(|v| n.dot(v)).fold(f64::NEG_INFINITY, f64::max));
-        Some(Hull { vertices, normals, offsets })
+        let offsets =
+            normals.map(|n: Vec2| vertices.iter().map(|v| n.dot(v)).fold(f64::NEG_INFINITY, f64::max));
+        Some(Polygon { vertices: std::array::from_fn(at), normals, offsets })
     }
+}
 
-    /// The plane `(n, h)` maximising `n·t − h` (found by index, so that the
-    /// choice compiles to conditional moves: it is as good as random).
+impl<const N: usize> Support for Polygon<N> {
+    /// The plane maximising `n·t − h` (found by index, so that the choice
+    /// compiles to conditional moves: it is as good as random).
     #[inline(always)]
     fn facing(&self, t: Vec2) -> (Vec2, f64) {
         let mut best = 0;
         let mut best_gap = f64::NEG_INFINITY;
-        for i in 0..3 {
+        for i in 0..N {
             let gap = self.normals[i].x * t.x + self.normals[i].y * t.y - self.offsets[i];
             best = if gap > best_gap { i } else { best };
             best_gap = if gap > best_gap { gap } else { best_gap };
@@ -57,7 +104,6 @@ impl Hull {
         (self.normals[best], self.offsets[best])
     }
 
-    /// Smallest `w·v` over the vertices.
     #[inline(always)]
     fn lowest(&self, w: Vec2) -> f64 {
         let mut low = f64::INFINITY;
@@ -69,16 +115,141 @@ impl Hull {
     }
 }
 
+impl Support for Symmetric {
+    /// The plane `(±n, h)` maximising `±n·t − h`.
+    #[inline(always)]
+    fn facing(&self, t: Vec2) -> (Vec2, f64) {
+        let p = &self.0;
+        let mut best = 0;
+        let mut best_gap = f64::NEG_INFINITY;
+        for i in 0..4 {
+            let gap = (p.normals[i].x * t.x + p.normals[i].y * t.y).abs() - p.offsets[i];
+            best = if gap > best_gap { i } else { best };
+            best_gap = if gap > best_gap { gap } else { best_gap };
+        }
+        // The sign by its bit, not by a branch that would go either way.
+        let n = p.normals[best];
+        (n * 1f64.copysign(n.dot(&t)), p.offsets[best])
+    }
+
+    #[inline(always)]
+    fn lowest(&self, w: Vec2) -> f64 {
+        let mut high = 0.0f64;
+        for v in &self.0.vertices {
+            let d = (w.x * v.x + w.y * v.y).abs();
+            high = if d > high { d } else { high };
+        }
+        -high
+    }
+}
+
+impl Support for Cap {
+    /// Towards `t` from the centre if that direction meets the arc, else the
+    /// chord's normal.
+    #[inline(always)]
+    fn facing(&self, t: Vec2) -> (Vec2, f64) {
+        let v = t - self.center;
+        if cross(self.from - self.center, v) > 0.0 && cross(v, self.to - self.center) > 0.0 {
+            let u = v.normalize();
+            (u, u.dot(&self.center) + self.radius)
+        } else {
+            (self.normal, self.offset)
+        }
+    }
+
+    /// The arc's point along `−w` if the arc has it, else an end.
+    #[inline(always)]
+    fn lowest(&self, w: Vec2) -> f64 {
+        let (a, b) = (self.from - self.center, self.to - self.center);
+        if cross(a, w) < 0.0 && cross(w, b) < 0.0 {
+            w.dot(&self.center) - self.radius
+        } else {
+            w.dot(&self.from).min(w.dot(&self.to))
+        }
+    }
+}
+
+impl Hull {
+    /// The hull of the shape with these boundary edges and spikes, when it is
+    /// one of the forms.
+    pub(crate) fn new(boundary: &[Edge], spikes: &[Edge]) -> Option<Hull> {
+        if !boundary.iter().any(|e| matches!(e, Edge::Arc(a) if a.ccw)) {
+            let vertices =
+                convex_hull(boundary.iter().chain(spikes).flat_map(|e| [e.from(), e.to()]).collect());
+            let n = vertices.len();
+            let size = vertices.iter().map(|v| v.norm()).fold(0.0, f64::max);
+            let symmetric = n.is_multiple_of(2)
+                && (0..n / 2).all(|i| (vertices[i] + vertices[i + n / 2]).norm() <= 1e-12 * size);
+            return match n {
+                0..=2 => None,
+                3 => Polygon::new(&vertices, n).map(Hull::Triangle),
+                _ if symmetric => Polygon::new(&vertices, n / 2).map(|p| Hull::Symmetric(Symmetric(p))),
+                _ => Polygon::new(&vertices, n).map(Hull::Polygon),
+            };
+        }
+        // One counter-clockwise arc of at most a half turn, closed by its
+        // chord or by a clockwise arc of at most a half turn that bulges
+        // into the segment (its midpoint inside it).
+        let ([Edge::Arc(outer), closing] | [closing, Edge::Arc(outer)]) = boundary else { return None };
+        if !spikes.is_empty() || !outer.ccw || outer.sweep > std::f64::consts::PI {
+            return None;
+        }
+        let d = outer.from - outer.to;
+        let normal = Vec2::new(d.y, -d.x).normalize();
+        let offset = normal.dot(&outer.from);
+        let inside = match closing {
+            Edge::Segment(_) => true,
+            Edge::Arc(inner) => {
+                let mid = inner.midpoint();
+                !inner.ccw
+                    && inner.sweep.abs() <= std::f64::consts::PI
+                    && normal.dot(&mid) < offset
+                    && (mid - outer.center).norm() < outer.radius
+            }
+            Edge::Spike(_) => false,
+        };
+        inside.then_some(Hull::Segment(Cap {
+            center: outer.center,
+            radius: outer.radius,
+            from: outer.from,
+            to: outer.to,
+            normal,
+            offset,
+        }))
+    }
+}
+
 /// Whether the hulls of `a` and of `b` (placed by `m`) are apart by at least
-/// `tol` along the normal of either that faces the other's centroid; then
-/// the shapes do not overlap.
+/// `tol` along the direction of either that faces the other's centroid; then
+/// the shapes do not overlap. (One test per pair of forms, each compiled
+/// apart.)
 #[inline]
 pub(crate) fn hulls_apart(a: &Hull, b: &Hull, m: &Motion, tol: f64) -> bool {
-    // On a's normal n: b's points sit at n·(R v + t) = (Rᵀn)·v + n·t.
+    match a {
+        Hull::Triangle(p) => apart_from(p, b, m, tol),
+        Hull::Polygon(p) => apart_from(p, b, m, tol),
+        Hull::Symmetric(p) => apart_from(p, b, m, tol),
+        Hull::Segment(p) => apart_from(p, b, m, tol),
+    }
+}
+
+#[inline(always)]
+fn apart_from(a: &impl Support, b: &Hull, m: &Motion, tol: f64) -> bool {
+    match b {
+        Hull::Triangle(q) => apart(a, q, m, tol),
+        Hull::Polygon(q) => apart(a, q, m, tol),
+        Hull::Symmetric(q) => apart(a, q, m, tol),
+        Hull::Segment(q) => apart(a, q, m, tol),
+    }
+}
+
+#[inline(always)]
+fn apart(a: &impl Support, b: &impl Support, m: &Motion, tol: f64) -> bool {
+    // On a's direction n: b's points sit at n·(R v + t) = (Rᵀn)·v + n·t.
     let (n, h) = a.facing(m.t);
     let gap_a = b.lowest(m.rotate_back(n)) + n.dot(&m.t) - h;
-    // On b's normal n (b's frame), turned into a's frame: a's points sit at
-    // (R n)·(p − t).
+    // On b's direction n (b's frame), turned into a's frame: a's points sit
+    // at (R n)·(p − t).
     let (n, h) = b.facing(m.inverse().t);
     let w = Vec2::new(m.c * n.x - m.s * n.y, m.s * n.x + m.c * n.y);
     let gap_b = a.lowest(w) - w.dot(&m.t) - h;
@@ -126,6 +297,17 @@ mod tests {
     use crate::families::{curved_triangle, fat_cross, moon, regular_polygon};
     use crate::shape::point_along;
 
+    impl Hull {
+        fn lowest(&self, w: Vec2) -> f64 {
+            match self {
+                Hull::Triangle(p) => p.lowest(w),
+                Hull::Polygon(p) => p.lowest(w),
+                Hull::Symmetric(p) => p.lowest(w),
+                Hull::Segment(p) => p.lowest(w),
+            }
+        }
+    }
+
     fn hull_of(s: &crate::Shape) -> Option<Hull> {
         let spikes: Vec<Edge> = s.spikes().iter().map(|g| Edge::Spike(*g)).collect();
         Hull::new(s.boundary(), &spikes)
@@ -133,23 +315,63 @@ mod tests {
 
     #[test]
     fn hulls_of_the_families_contain_them() {
-        for shape in
-            [curved_triangle(-0.3).unwrap(), curved_triangle(-1.0).unwrap(), regular_polygon(3).unwrap()]
-        {
+        for (shape, vertices) in [
+            (curved_triangle(-0.3).unwrap(), Some(3)),
+            (curved_triangle(-1.0).unwrap(), Some(3)),
+            (regular_polygon(3).unwrap(), Some(3)),
+            (regular_polygon(5).unwrap(), Some(5)),
+            (regular_polygon(8).unwrap(), Some(8)),
+            (fat_cross(0.3).unwrap(), Some(8)),
+            (moon(-0.5).unwrap(), None),
+            (moon(-0.9).unwrap(), None),
+            (moon(0.0).unwrap(), None),
+        ] {
             let hull = hull_of(&shape).unwrap();
-            for (&n, &h) in hull.normals.iter().zip(&hull.offsets) {
+            match (&hull, vertices) {
+                (Hull::Triangle(_), Some(3)) | (Hull::Segment(_), None) => {}
+                (Hull::Polygon(p), Some(n)) => {
+                    let distinct = (0..8).filter(|&i| p.vertices[i] != p.vertices[(i + 1) % 8]).count();
+                    assert_eq!(distinct, n, "{}", shape.label());
+                }
+                (Hull::Symmetric(Symmetric(p)), Some(n)) => {
+                    let distinct = (0..4).filter(|&i| p.vertices[i] != p.vertices[(i + 1) % 4]).count();
+                    assert_eq!(2 * distinct, n, "{}", shape.label());
+                }
+                _ => panic!("{}: {hull:?}", shape.label()),
+            }
+            // Every boundary point within the hull's support, in every
+            // direction (the polygon's normals among them).
+            let mut directions: Vec<Vec2> = (0..256)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / 256.0;
+                    Vec2::new(a.cos(), a.sin())
+                })
+                .collect();
+            match &hull {
+                Hull::Triangle(p) => directions.extend(p.normals),
+                Hull::Polygon(p) => directions.extend(p.normals),
+                Hull::Symmetric(Symmetric(p)) => directions.extend(p.normals.iter().flat_map(|&n| [n, -n])),
+                Hull::Segment(_) => {}
+            }
+            for u in directions {
+                let support = -hull.lowest(-u);
                 for e in shape.edges() {
                     for k in 0..=64 {
                         let p = point_along(&e, k as f64 / 64.0);
-                        assert!(n.dot(&p) <= h + 1e-15, "{}", shape.label());
+                        assert!(u.dot(&p) <= support + 1e-14, "{}", shape.label());
                     }
                 }
+                // ... and the support is reached (to sampling).
+                let reached = shape
+                    .edges()
+                    .flat_map(|e| (0..=4096).map(move |k| point_along(&e, k as f64 / 4096.0)))
+                    .map(|p| u.dot(&p))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                assert!(reached >= support - 1e-6, "{}", shape.label());
             }
         }
-        // More vertices, or arcs bulging outward: none.
-        assert!(hull_of(&fat_cross(0.3).unwrap()).is_none());
-        assert!(hull_of(&regular_polygon(8).unwrap()).is_none());
-        assert!(hull_of(&moon(-0.5).unwrap()).is_none());
+        // Arcs bulging outward elsewhere: none.
+        assert!(hull_of(&moon(0.5).unwrap()).is_none());
         assert!(hull_of(&curved_triangle(0.3).unwrap()).is_none());
     }
 
@@ -158,13 +380,32 @@ mod tests {
         // Two spiked triangles, one above the other, tip to tip with a gap.
         let s = curved_triangle(-1.0).unwrap();
         let h = hull_of(&s).unwrap();
-        let top = h.vertices.iter().map(|v| v.y).fold(f64::NEG_INFINITY, f64::max);
-        let bottom = h.vertices.iter().map(|v| v.y).fold(f64::INFINITY, f64::min);
+        let top = -h.lowest(Vec2::new(0.0, -1.0));
+        let bottom = h.lowest(Vec2::new(0.0, 1.0));
         let at = |dy: f64| Motion { c: -1.0, s: 0.0, t: Vec2::new(0.0, dy) };
         // Rotated by a half turn, b's lowest point is its tip at −top.
         let touching = top - (-top);
         assert!(hulls_apart(&h, &h, &at(touching + 1e-9), 1e-12));
         assert!(!hulls_apart(&h, &h, &at(touching - 1e-9), 1e-12));
         assert!(bottom < 0.0);
+    }
+
+    #[test]
+    fn crescents_apart_across_the_chord_and_the_arc() {
+        // A crescent, and the same turned by a half turn below it, chord to
+        // chord: apart exactly when the chords are.
+        let s = moon(-0.5).unwrap();
+        let h = hull_of(&s).unwrap();
+        let chord = h.lowest(Vec2::new(0.0, 1.0)); // the chord's height
+        let flip = |t: Vec2| Motion { c: -1.0, s: 0.0, t };
+        let below = 2.0 * chord; // b's chord at −chord + dy
+        assert!(hulls_apart(&h, &h, &flip(Vec2::new(0.0, below - 1e-9)), 1e-12));
+        assert!(!hulls_apart(&h, &h, &flip(Vec2::new(0.0, below + 1e-9)), 1e-12));
+        // Side by side, arc to arc: apart with a gap, never when the hulls
+        // meet.
+        let Hull::Segment(Cap { radius, .. }) = h else { unreachable!() };
+        let same = |x: f64| Motion { c: 1.0, s: 0.0, t: Vec2::new(x, 0.0) };
+        assert!(hulls_apart(&h, &h, &same(2.4 * radius), 1e-12));
+        assert!(!hulls_apart(&h, &h, &same(2.0 * radius * (1.0 - 1e-9)), 1e-12));
     }
 }

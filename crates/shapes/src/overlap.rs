@@ -14,10 +14,11 @@
 //! 3. two round convex shapes with arcs (curved triangles with k > 0,
 //!    Reuleaux; polygons with them) → the largest gap over the support
 //!    features within the inradius cone ([`crate::convex_arcs`]);
-//! 4. anything else: two shapes whose hulls are triangles (concave and
-//!    spiked curved triangles) with centroids far apart → apart if the
-//!    triangles are, along the normal of either that faces the other
-//!    ([`crate::hull`]); then a corner of either shape (vertex or spike
+//! 4. anything else: two shapes with polygonal hulls (concave and spiked
+//!    curved triangles, the fat cross, convex polygons) or a crescent's
+//!    circular segment, centroids far apart → apart if the hulls are, along
+//!    the direction of either that faces the other ([`crate::hull`]); then
+//!    a corner of either shape (vertex or spike
 //!    tip) deeper than the tolerance inside the other, for shapes whose
 //!    interior has a closed form (fat cross, convex polygons, concave and
 //!    spiked curved triangles, crescents: [`crate::interior`]) → overlap;

@@ -67,11 +67,15 @@ pub struct Shape {
     pub(crate) rect_star: Option<RectStar>,
     /// A convex shape's support features.
     pub(crate) convex_arcs: Option<ConvexArcs>,
-    /// A convex polygon containing the shape, when no arc bulges outward.
+    /// A convex polygon or circular segment containing the shape.
     pub(crate) hull: Option<Hull>,
     /// The interior in closed form, when the shape has one.
     pub(crate) interior: Option<Interior>,
-    /// Boundary vertices and spike tips, farthest from the centroid first.
+    /// Corners for the overlap proof of [`crate::interior`]: the convex
+    /// boundary vertices other than spike bases, and the spike tips,
+    /// farthest from the centroid first. (Reflex vertices and spike bases
+    /// also prove overlap when deep inside another shape, but seldom alone:
+    /// testing them cost more than it saved on the bench's shapes.)
     pub(crate) corners: Vec<Vec2>,
 }
 
@@ -218,8 +222,16 @@ impl Shape {
             Collider::General
         };
         shape.interior = Interior::new(&shape.boundary, shape.rect_star.as_ref());
-        shape.corners =
-            shape.boundary.iter().map(Edge::from).chain(shape.spikes.iter().map(|s| s.to)).collect();
+        let n = shape.boundary.len();
+        shape.corners = (0..n)
+            .filter(|&i| {
+                let (before, after) = (&shape.boundary[(i + n - 1) % n], &shape.boundary[i]);
+                cross(tangent_at_end(before), tangent_at_start(after)) > 0.0
+            })
+            .map(|i| shape.boundary[i].from())
+            .filter(|v| !shape.spikes.iter().any(|s| s.from == *v))
+            .chain(shape.spikes.iter().map(|s| s.to))
+            .collect();
         shape.corners.sort_by(|p, q| p.norm().total_cmp(&q.norm()).reverse());
         Ok(shape)
     }
