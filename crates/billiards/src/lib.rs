@@ -4,16 +4,16 @@
 //! Disks move on straight lines, collide elastically (equal masses) and grow
 //! at a common rate until they jam. Collisions are found by an event-driven
 //! scheme: every disk has exactly one event (its next pair collision, wall
-//! collision or escape from its neighbour region) in an indexed 4-ary-heap
-//! calendar; pair events carry the partner's trajectory counter, so that
-//! predictions made invalid by the partner's later collisions are
-//! recognised and re-predicted when they surface. Candidate partners come
-//! from neighbour lists with a skin: each disk's list holds the disks whose
-//! "reach" disks (radius plus a skin of 0.2 of the largest possible radius,
-//! about the centre when the list was built) overlap its own, and a disk
-//! that would leave its reach disk has its list rebuilt from a cell grid of
-//! the list centres. The cost of a prediction is thus independent of the
-//! number of disks.
+//! collision or escape from its neighbour region) in a bucketed calendar
+//! (constant time per change); pair events carry the partner's trajectory
+//! counter, so that predictions made invalid by the partner's later
+//! collisions are recognised and re-predicted when they surface. Candidate
+//! partners come from neighbour lists with a skin: each disk's list holds
+//! the disks whose "reach" disks (radius plus a skin of 0.2 of the largest
+//! possible radius, about the centre when the list was built) overlap its
+//! own, and a disk that would leave its reach disk has its list rebuilt
+//! from a cell grid of the list centres. The cost of a prediction is thus
+//! independent of the number of disks.
 //!
 //! Growth: every disk `i` has radius `s_i · R(t)` with `R(t) = R_0 + G t`;
 //! `s_i = 1` except for an optionally enlarged disk (`1 + λ`). The expansion
@@ -61,6 +61,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod analysis;
+mod calendar;
 pub mod container;
 mod sim;
 pub mod start;

@@ -2,8 +2,8 @@
 //!
 //! Positions are stored lazily: each body keeps its centre at the time of
 //! its last update and moves on a straight line until its next event.
-//! The calendar is an indexed 4-ary heap holding exactly one event per body,
-//! whose key is changed in place when the body is predicted again (so there
+//! The calendar (`calendar.rs`) is a bucketed queue holding exactly one
+//! event per body, which is moved when the body is predicted again (so there
 //! are no stale entries to pop). A pair event records the partner's
 //! trajectory counter (`ver`, bumped whenever the partner's velocity
 //! changes); an event whose partner has changed course since it was
@@ -22,6 +22,7 @@ use std::f64::consts::PI;
 use rand::Rng;
 
 use crate::analysis::{EndState, finish_packing};
+use crate::calendar::{Calendar, Event};
 use crate::container::{Container, Frame, Wall};
 use crate::{BilliardsError, Observer, Packing, Params, Start, StopReason};
 
@@ -78,86 +79,6 @@ const K_PAIR: u8 = 0;
 const K_WALL: u8 = 1;
 const K_CIRCLE: u8 = 2;
 const K_ESCAPE: u8 = 3;
-
-/// The next event of one body.
-#[derive(Clone, Copy, Debug)]
-struct Event {
-    t: f64,
-    /// Pair: partner index and image code (as in a neighbour entry);
-    /// wall: its index.
-    other: u32,
-    ver: u32,
-    kind: u8,
-}
-
-const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, kind: K_PAIR };
-
-/// Indexed 4-ary min-heap of the bodies keyed by their event time: each
-/// body is in it exactly once and its key is changed in place.
-#[derive(Clone, Debug, Default)]
-struct Calendar {
-    /// (event time, body), heap-ordered by time, followed by
-    /// [`HEAP_PADDING`] entries at infinity so that every inner node has
-    /// four children in the array (they never move: nothing is later).
-    heap: Vec<(f64, u32)>,
-    pos: Vec<u32>,
-    ev: Vec<Event>,
-}
-
-/// Infinite entries after the heap proper (see `Calendar::heap`).
-const HEAP_PADDING: usize = 4;
-
-impl Calendar {
-    fn reset(&mut self, n: usize) {
-        self.heap = (0..(n + HEAP_PADDING) as u32).map(|i| (f64::INFINITY, i)).collect();
-        self.pos = (0..n as u32).collect();
-        self.ev = vec![NO_EVENT; n];
-    }
-
-    /// Gives body `i` the event `e`, moving it up or down the 4-ary heap
-    /// (the displaced entries shift into the hole; one index write per level).
-    fn set(&mut self, i: usize, e: Event) {
-        let old = self.ev[i].t;
-        self.ev[i] = e;
-        let t = e.t;
-        let mut k = self.pos[i] as usize;
-        if t < old {
-            while k > 0 {
-                let p = (k - 1) / 4;
-                let up = self.heap[p];
-                if up.0 <= t {
-                    break;
-                }
-                self.heap[k] = up;
-                self.pos[up.1 as usize] = k as u32;
-                k = p;
-            }
-        } else {
-            // Past the last inner node the children are padding (never
-            // earlier) or past the end of the array.
-            while let Some(kids) = self.heap.get(4 * k + 1..4 * k + 5) {
-                // The earliest of the four children (the first on ties).
-                let (a, ta) = if kids[1].0 < kids[0].0 { (1, kids[1].0) } else { (0, kids[0].0) };
-                let (b, tb) = if kids[3].0 < kids[2].0 { (3, kids[3].0) } else { (2, kids[2].0) };
-                let c = if tb < ta { b } else { a };
-                let down = kids[c];
-                if down.0 >= t {
-                    break;
-                }
-                self.heap[k] = down;
-                self.pos[down.1 as usize] = k as u32;
-                k = 4 * k + 1 + c;
-            }
-        }
-        self.heap[k] = (t, i as u32);
-        self.pos[i] = k as u32;
-    }
-
-    #[inline]
-    fn top(&self) -> usize {
-        self.heap[0].1 as usize
-    }
-}
 
 /// Progress report, once per window.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -694,14 +615,18 @@ impl Simulation {
     /// Predicts every body afresh into an empty calendar (at a time origin,
     /// with fresh anchors).
     fn predict_all(&mut self) {
-        self.cal.reset(self.bodies.len());
-        for i in 0..self.bodies.len() {
-            self.predict(i);
-        }
+        let events: Vec<Event> = (0..self.bodies.len()).map(|i| self.next_event(i)).collect();
+        self.cal.arrange(self.now, events.into_iter());
     }
 
     /// Predicts body `i`'s next event and puts it in the calendar.
     fn predict(&mut self, i: usize) {
+        let e = self.next_event(i);
+        self.cal.set(i, e);
+    }
+
+    /// Body `i`'s next event (bringing its stored centre to now).
+    fn next_event(&mut self, i: usize) -> Event {
         let now = self.now;
         let bi = {
             let b = &mut self.bodies[i];
@@ -799,7 +724,7 @@ impl Simulation {
             }
         }
 
-        self.cal.set(i, Event { t: best_t, other: best_other, ver: best_ver, kind: best_kind });
+        Event { t: best_t, other: best_other, ver: best_ver, kind: best_kind }
     }
 
     fn advance(&mut self, i: usize) {
@@ -859,11 +784,10 @@ impl Simulation {
     fn run_until(&mut self, target: u64) -> Result<u64, BilliardsError> {
         let start = self.collisions;
         while self.collisions < target {
-            let i = self.cal.top();
-            let e = self.cal.ev[i];
-            if !e.t.is_finite() {
+            let Some(i) = self.cal.first() else {
                 break;
-            }
+            };
+            let e = self.cal.event(i);
             self.now = e.t;
             match e.kind {
                 K_PAIR => {
@@ -1315,28 +1239,6 @@ mod tests {
     }
 
     #[test]
-    fn the_calendar_pops_events_in_time_order() {
-        let mut cal = Calendar::default();
-        cal.reset(50);
-        let mut rng = ChaCha8Rng::seed_from_u64(2);
-        for round in 0..4 {
-            for i in 0..50 {
-                let t: f64 = rng.random::<f64>() + round as f64;
-                cal.set(i, Event { t, ..NO_EVENT });
-            }
-        }
-        let mut last = f64::NEG_INFINITY;
-        for _ in 0..50 {
-            let i = cal.top();
-            let t = cal.ev[i].t;
-            assert!(t >= last, "{t} after {last}");
-            last = t;
-            cal.set(i, NO_EVENT);
-        }
-        assert!(cal.ev[cal.top()].t.is_infinite());
-    }
-
-    #[test]
     fn no_collision_loop_for_a_round_off_overlap_that_already_separates() {
         // Regression: two disks overlapping by round-off and separating a
         // little faster than they grow were predicted to collide at once,
@@ -1354,7 +1256,7 @@ mod tests {
         sim.bodies[0].v = [-0.5 * sigp * (1.0 + 1e-12), 0.0];
         sim.bodies[1].v = [0.5 * sigp * (1.0 + 1e-12), 0.0];
         sim.predict(0);
-        let e = sim.cal.ev[0];
+        let e = sim.cal.event(0);
         assert!(!(e.kind == K_PAIR && e.t <= sim.now), "immediate collision predicted: {e:?}");
     }
 
