@@ -7,8 +7,9 @@
 //!
 //! - the fat cross: the union of its two rectangles;
 //! - a convex polygon: its edges' half-planes;
-//! - a boundary of clockwise minor arcs only (concave and spiked curved
-//!   triangles, the spikes aside): the convex polygon of its vertices less
+//! - a boundary of clockwise minor arcs only (concave curved triangles;
+//!   the bodies of spiked ones too, which the overlap test leaves unused):
+//!   the convex polygon of its vertices less
 //!   the disks of its arcs (each arc cuts the circular segment off its
 //!   chord, and a simple boundary keeps those segments apart);
 //! - one counter-clockwise and one clockwise arc between the same two points
@@ -147,8 +148,8 @@ impl Form {
 #[inline]
 pub(crate) fn corner_inside(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
     // |R v + t| = |v − o| with o = −Rᵀt, a's centroid in b's frame.
-    let inv = m.inverse();
     if let Some(ia) = &a.interior {
+        let inv = m.inverse();
         let r2 = ia.reach * ia.reach;
         for &v in &b.corners {
             if (v - inv.t).norm_squared() < r2 && ia.contains_deep(m.apply(v), tol) {
@@ -157,6 +158,7 @@ pub(crate) fn corner_inside(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool 
         }
     }
     if let Some(ib) = &b.interior {
+        let inv = m.inverse();
         let r2 = ib.reach * ib.reach;
         for &v in &a.corners {
             if (v - m.t).norm_squared() < r2 && ib.contains_deep(inv.apply(v), tol) {
@@ -183,7 +185,8 @@ mod tests {
             moon(-0.5).unwrap(),
             moon(-0.9).unwrap(),
         ] {
-            let interior = shape.interior.as_ref().unwrap_or_else(|| panic!("{}", shape.label()));
+            let interior = Interior::new(shape.boundary(), shape.rect_star.as_ref())
+                .unwrap_or_else(|| panic!("{}", shape.label()));
             let r = shape.circumradius();
             let n = 200;
             for i in 0..=n {
@@ -202,7 +205,9 @@ mod tests {
                 }
             }
         }
-        // Round convex shapes and gibbous moons have none.
+        // Spiked shapes do not use theirs (see `Shape`); round convex shapes
+        // and gibbous moons have none.
+        assert!(curved_triangle(-1.0).unwrap().interior.is_none());
         for shape in [curved_triangle(0.3).unwrap(), moon(0.5).unwrap(), moon(0.0).unwrap()] {
             assert!(shape.interior.is_none(), "{}", shape.label());
         }

@@ -18,13 +18,12 @@
 //!    curved triangles, the fat cross, convex polygons) or a crescent's
 //!    circular segment, centroids far apart → apart if the hulls are, along
 //!    the direction of either that faces the other ([`crate::hull`]); then
-//!    a corner of either shape (vertex or spike
-//!    tip) deeper than the tolerance inside the other, for shapes whose
-//!    interior has a closed form (fat cross, convex polygons, concave and
-//!    spiked curved triangles, crescents: [`crate::interior`]) → overlap;
-//!    then every pair of edges (segment, arc, spike)
-//!    whose bounding circles and chord rectangles meet is tested for a
-//!    proper crossing; a crossing within the tolerance of an edge's end is
+//!    a corner of either shape (vertex or spike tip) deeper than the
+//!    tolerance inside the other, for shapes whose interior has a closed
+//!    form (fat cross, convex polygons, concave curved triangles, crescents:
+//!    [`crate::interior`]) → overlap; then every pair of edges (segment,
+//!    arc, spike) whose bounding circles and chord rectangles meet is
+//!    tested for a proper crossing; a crossing within the tolerance of an edge's end is
 //!    resolved by testing how deep those end points lie in the other shape;
 //!    with no crossing, one shape may still contain the other, which a
 //!    point-in-shape test settles.

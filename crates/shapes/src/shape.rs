@@ -221,7 +221,12 @@ impl Shape {
         } else {
             Collider::General
         };
-        shape.interior = Interior::new(&shape.boundary, shape.rect_star.as_ref());
+        // A spiked shape's body is small and its spikes have no inside: as
+        // an interior for other shapes' corners it cost more than it saved
+        // (measured on the spiked curved triangle).
+        if shape.spikes.is_empty() {
+            shape.interior = Interior::new(&shape.boundary, shape.rect_star.as_ref());
+        }
         let n = shape.boundary.len();
         shape.corners = (0..n)
             .filter(|&i| {
