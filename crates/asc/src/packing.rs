@@ -125,19 +125,13 @@ pub fn wrap_unit(f: Vec2) -> Vec2 {
 }
 
 /// Everything the overlap checks of one packing need, cached: Cartesian
-/// positions, `(cos, sin)` of the angles and the lattice translations that can
-/// bring an image within reach.
+/// positions, `(cos, sin)` of the angles and the range of lattice
+/// translations that can bring an image within reach.
 #[derive(Debug)]
 pub struct Neighbourhood {
     lattice: Matrix2<f64>,
     lattice_inv: Matrix2<f64>,
-    /// Which lattice translations can bring an image within reach.
     range: ImageRange,
-    /// Those translations in [`ImageRange::get`]'s order, the zero one first.
-    images: Vec<Vec2>,
-    /// False after a strain trial settled by its first test
-    /// ([`Neighbourhood::strained_overlaps`]), which leaves `images` stale.
-    images_ready: bool,
     reach2: f64,
     positions: Vec<Vec2>,
     rotations: Vec<(f64, f64)>,
@@ -145,18 +139,7 @@ pub struct Neighbourhood {
 
 impl Clone for Neighbourhood {
     fn clone(&self) -> Neighbourhood {
-        let mut copy = Neighbourhood {
-            lattice: self.lattice,
-            lattice_inv: self.lattice_inv,
-            range: self.range,
-            images: Vec::new(),
-            images_ready: self.images_ready,
-            reach2: self.reach2,
-            positions: Vec::new(),
-            rotations: Vec::new(),
-        };
-        copy.clone_from(self);
-        copy
+        Neighbourhood { positions: self.positions.clone(), rotations: self.rotations.clone(), ..*self }
     }
 
     /// Reuses this cache's allocations (see [`Packing::clone_from`]).
@@ -164,8 +147,6 @@ impl Clone for Neighbourhood {
         self.lattice = source.lattice;
         self.lattice_inv = source.lattice_inv;
         self.range = source.range;
-        self.images.clone_from(&source.images);
-        self.images_ready = source.images_ready;
         self.reach2 = source.reach2;
         self.positions.clone_from(&source.positions);
         self.rotations.clone_from(&source.rotations);
@@ -179,8 +160,6 @@ impl Neighbourhood {
             lattice: packing.lattice,
             lattice_inv: Matrix2::identity(),
             range: ImageRange::new(&packing.lattice, 2.0 * circumradius),
-            images: Vec::new(),
-            images_ready: false,
             reach2: 4.0 * circumradius * circumradius,
             positions: (0..packing.len()).map(|i| packing.position(i)).collect(),
             rotations: packing.angle.iter().map(|a| (a.cos(), a.sin())).collect(),
@@ -192,13 +171,6 @@ impl Neighbourhood {
     /// Switches to another lattice (particles follow in fractional terms:
     /// call [`Neighbourhood::set_positions`] afterwards).
     pub fn set_lattice(&mut self, lattice: Matrix2<f64>, circumradius: f64) {
-        self.set_lattice_only(lattice, circumradius);
-        self.range.fill(&mut self.images);
-        self.images_ready = true;
-    }
-
-    /// [`Neighbourhood::set_lattice`] without the image list.
-    fn set_lattice_only(&mut self, lattice: Matrix2<f64>, circumradius: f64) {
         self.lattice = lattice;
         self.lattice_inv = lattice.try_inverse().unwrap_or_else(Matrix2::identity);
         self.range = ImageRange::new(&lattice, 2.0 * circumradius);
@@ -227,21 +199,24 @@ impl Neighbourhood {
         self.rotations[i]
     }
 
-    /// The shortest periodic displacement from `from` to `to`, up to the
-    /// image offsets this neighbourhood enumerates.
+    /// The shortest periodic displacement from `from` to `to` up to a
+    /// lattice translation, and its fractional coordinates (in
+    /// `[-1/2, 1/2]²`).
     #[inline]
-    fn base_displacement(&self, from: Vec2, to: Vec2) -> Vec2 {
+    fn base_displacement(&self, from: Vec2, to: Vec2) -> (Vec2, Vec2) {
         let mut f = self.lattice_inv * (to - from);
         f.x -= nearest_integer(f.x);
         f.y -= nearest_integer(f.y);
-        self.lattice * f
+        (self.lattice * f, f)
     }
 
     /// Calls `f(pose)` with the pose, in the frame of a body at `(p, c, s)`,
     /// of every image of the body at `(pj, cj, sj)` within reach, until `f`
-    /// returns true; returns the index of that image. For a body's own images
-    /// (`own`) the zero translation is skipped, and with `half` only one of
-    /// each `±n`. Image `skip` (already tested by the caller) is skipped too.
+    /// returns true; returns that image's translation `n`. Images come in
+    /// a fixed order: the zero translation first, then by `n_1`, then `n_2`.
+    /// For a body's own images (`own`) the zero translation is skipped, and
+    /// with `half` only one of each `±n`. Translation `skip` (already tested
+    /// by the caller) is skipped too.
     #[inline]
     fn first_image(
         &self,
@@ -249,34 +224,47 @@ impl Neighbourhood {
         (pj, cj, sj): (Vec2, f64, f64),
         own: bool,
         half: bool,
-        skip: Option<usize>,
+        skip: Option<Cell>,
         mut f: impl FnMut(Pose) -> bool,
-    ) -> Option<usize> {
-        debug_assert!(self.images_ready, "image list used after a strain trial left it stale");
-        let base = self.base_displacement(p, pj);
-        for (k, img) in self.images.iter().enumerate() {
-            if own && (k == 0 || (half && !first_of_pair(img))) || skip == Some(k) {
-                continue;
-            }
-            let d = base + img;
-            if d.norm_squared() < self.reach2 && f(Pose::relative(Vec2::zeros(), c, s, d, cj, sj)) {
-                return Some(k);
+    ) -> Option<Cell> {
+        let (base, frac) = self.base_displacement(p, pj);
+        let mut test = |n: Cell, d: Vec2| {
+            skip != Some(n)
+                && d.norm_squared() < self.reach2
+                && f(Pose::relative(Vec2::zeros(), c, s, d, cj, sj))
+        };
+        if !own && test([0, 0], base) {
+            return Some([0, 0]);
+        }
+        let ([lo1, hi1], [lo2, hi2]) = self.range.around(frac);
+        for n1 in lo1..=hi1 {
+            for n2 in lo2..=hi2 {
+                if n1 == 0 && n2 == 0 {
+                    continue;
+                }
+                let img = self.range.translation([n1, n2]);
+                if own && half && !first_of_pair(&img) {
+                    continue;
+                }
+                if test([n1, n2], base + img) {
+                    return Some([n1, n2]);
+                }
             }
         }
         None
     }
 
-    /// Whether image `k` of the body at `(pj, cj, sj)` is within reach of the
-    /// body at `(p, c, s)` and overlaps it.
+    /// Whether the image by translation `n` of the body at `(pj, cj, sj)` is
+    /// within reach of the body at `(p, c, s)` and overlaps it.
     fn image_overlaps(
         &self,
         shape: &Shape,
         tolerance: f64,
         (p, c, s): (Vec2, f64, f64),
         (pj, cj, sj): (Vec2, f64, f64),
-        k: usize,
+        n: Cell,
     ) -> bool {
-        let d = self.base_displacement(p, pj) + self.range.get(k);
+        let d = self.base_displacement(p, pj).0 + self.range.translation(n);
         d.norm_squared() < self.reach2
             && overlaps_within(shape, shape, &Pose::relative(Vec2::zeros(), c, s, d, cj, sj), tolerance)
     }
@@ -306,22 +294,20 @@ impl Neighbourhood {
         blocker: &mut Blocker,
     ) -> bool {
         let moved = (p, c, s);
-        let n = self.positions.len();
         let other = |j: usize| if j == i { moved } else { self.body(j) };
-        let hint =
-            blocker.pair.filter(|&(bi, j, k)| bi == i && j < n && k < self.range.len() && (j != i || k != 0));
-        if let Some((_, j, k)) = hint
-            && self.image_overlaps(shape, SEARCH_TOLERANCE, moved, other(j), k)
+        let hint = self.hint(blocker).filter(|h| h.0 == i);
+        if let Some((_, j, n)) = hint
+            && self.image_overlaps(shape, SEARCH_TOLERANCE, moved, other(j), n)
         {
             return true;
         }
-        for j in 0..n {
+        for j in 0..self.positions.len() {
             let skip = hint.filter(|h| h.1 == j).map(|h| h.2);
             let found = self.first_image(moved, other(j), j == i, false, skip, |pose| {
                 overlaps_within(shape, shape, &pose, SEARCH_TOLERANCE)
             });
-            if let Some(k) = found {
-                blocker.pair = Some((i, j, k));
+            if let Some(n) = found {
+                blocker.pair = Some((i, j, n));
                 return true;
             }
         }
@@ -345,74 +331,33 @@ impl Neighbourhood {
     /// first and recording there the pair found overlapping.
     pub fn any_overlap_from(&self, shape: &Shape, tolerance: f64, blocker: &mut Blocker) -> bool {
         let hint = self.hint(blocker);
-        if let Some((i, j, k)) = hint
-            && self.image_overlaps(shape, tolerance, self.body(i), self.body(j), k)
+        if let Some((i, j, n)) = hint
+            && self.image_overlaps(shape, tolerance, self.body(i), self.body(j), n)
         {
             return true;
         }
-        self.scan_for_overlap(shape, tolerance, blocker, hint)
-    }
-
-    /// Makes this cache that of `source` strained to `packing.lattice`, with
-    /// the fractional positions of `packing`, and tells whether any pair
-    /// overlaps, as [`Neighbourhood::any_overlap_from`]. Most strain trials
-    /// near jamming fail on the blocker's pair; those skip building the image
-    /// list, and the cache must then not be used until the next call or
-    /// [`Neighbourhood::set_lattice`].
-    pub fn strained_overlaps(
-        &mut self,
-        source: &Neighbourhood,
-        packing: &Packing,
-        circumradius: f64,
-        (shape, tolerance): (&Shape, f64),
-        blocker: &mut Blocker,
-    ) -> bool {
-        self.reach2 = source.reach2;
-        self.positions.resize(packing.len(), Vec2::zeros());
-        self.rotations.clone_from(&source.rotations);
-        self.set_lattice_only(packing.lattice, circumradius);
-        self.set_positions(packing);
-        let hint = self.hint(blocker);
-        if let Some((i, j, k)) = hint
-            && self.image_overlaps(shape, tolerance, self.body(i), self.body(j), k)
-        {
-            self.images_ready = false;
-            return true;
-        }
-        self.range.fill(&mut self.images);
-        self.images_ready = true;
-        self.scan_for_overlap(shape, tolerance, blocker, hint)
-    }
-
-    /// The blocker's pair, if it is one of this cache's pairs.
-    fn hint(&self, blocker: &Blocker) -> Option<(usize, usize, usize)> {
-        let n = self.positions.len();
-        blocker.pair.filter(|&(i, j, k)| i <= j && j < n && k < self.range.len() && (i != j || k != 0))
-    }
-
-    /// Tests every pair but the `hint`ed one, and records an overlapping
-    /// pair in `blocker`.
-    fn scan_for_overlap(
-        &self,
-        shape: &Shape,
-        tolerance: f64,
-        blocker: &mut Blocker,
-        hint: Option<(usize, usize, usize)>,
-    ) -> bool {
-        let n = self.positions.len();
-        for i in 0..n {
-            for j in i..n {
+        let count = self.positions.len();
+        for i in 0..count {
+            for j in i..count {
                 let skip = hint.filter(|h| (h.0, h.1) == (i, j)).map(|h| h.2);
                 let found = self.first_image(self.body(i), self.body(j), i == j, false, skip, |pose| {
                     overlaps_within(shape, shape, &pose, tolerance)
                 });
-                if let Some(k) = found {
-                    blocker.pair = Some((i, j, k));
+                if let Some(n) = found {
+                    blocker.pair = Some((i, j, n));
                     return true;
                 }
             }
         }
         false
+    }
+
+    /// The blocker's pair, if it is a pair of this packing. (A blocker never
+    /// holds a particle against its own untranslated self: those are not
+    /// pairs.)
+    #[inline]
+    fn hint(&self, blocker: &Blocker) -> Option<(usize, usize, Cell)> {
+        blocker.pair.filter(|p| p.1 < self.positions.len())
     }
 
     /// Calls `f(i, j, pose)` for every pair within reach (each unordered pair
@@ -431,13 +376,16 @@ impl Neighbourhood {
     }
 }
 
-/// The pair that made the last overlap test fail: particle `i` against
-/// image `k` (an index into the neighbourhood's image list) of particle `j`.
-/// A trial that fails usually fails on the same pair again, so the next test
-/// tries it first and then skips it; a stale entry only costs one test.
+/// A lattice translation `Λ n`, by its integer coordinates `n`.
+type Cell = [i64; 2];
+
+/// The pair that made the last overlap test fail: particle `i` against the
+/// image of particle `j` translated by `Λ n`. A trial that fails usually
+/// fails on the same pair again, so the next test tries it first and then
+/// skips it; a stale entry only costs one test.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Blocker {
-    pair: Option<(usize, usize, usize)>,
+    pair: Option<(usize, usize, Cell)>,
 }
 
 /// `x.round()`, inlined. `f64::round` is a library call on the baseline
@@ -457,16 +405,17 @@ fn first_of_pair(v: &Vec2) -> bool {
     v.x > 0.0 || (v.x == 0.0 && v.y > 0.0)
 }
 
-/// The lattice translations that can bring two points of the cell (whose
-/// fractional difference is already reduced to `[-1/2, 1/2]²`) within
-/// `reach` of each other: `Λ n` for `|n_1| ≤ K_1 = ⌈reach·|λ2|/det + 1/2⌉`
-/// and likewise for `n_2` (Cramer's rule).
+/// Which lattice translations `Λ n` can bring a point at fractional offset
+/// `f` from another within `reach` of it. By Cramer's rule the first
+/// fractional coordinate of a vector `Λ (f + n)` of length below `reach`
+/// is below `r_1 = reach·|λ2|/det` in magnitude, and likewise for the
+/// second, so `n_1` runs over `[-r_1 - f_1, r_1 - f_1]`: one or two values
+/// per axis in a dense cell.
 #[derive(Clone, Copy, Debug)]
 struct ImageRange {
     a: Vec2,
     b: Vec2,
-    k1: usize,
-    k2: usize,
+    r: [f64; 2],
 }
 
 impl ImageRange {
@@ -474,50 +423,37 @@ impl ImageRange {
         let a: Vec2 = lattice.column(0).into();
         let b: Vec2 = lattice.column(1).into();
         let det = lattice.determinant().abs();
-        let k1 = (reach * b.norm() / det + 0.5).ceil() as usize;
-        let k2 = (reach * a.norm() / det + 0.5).ceil() as usize;
-        ImageRange { a, b, k1, k2 }
+        // A little more than the exact bounds, for the rounding of `d`.
+        let widen = |r: f64| r * (1.0 + 1e-9) + 1e-9;
+        ImageRange { a, b, r: [widen(reach * b.norm() / det), widen(reach * a.norm() / det)] }
     }
 
-    /// How many translations.
-    fn len(&self) -> usize {
-        (2 * self.k1 + 1) * (2 * self.k2 + 1)
-    }
-
-    /// Translation `k`: the zero one first, then `n_1` from `−K_1` and, for
-    /// each, `n_2` from `−K_2`, the zero one left out.
+    /// The ranges of `n_1` and `n_2` for a fractional offset `f`.
     #[inline]
-    fn get(&self, k: usize) -> Vec2 {
-        if k == 0 {
-            return Vec2::zeros();
-        }
-        let width = 2 * self.k2 + 1;
-        let centre = self.k1 * width + self.k2;
-        let slot = if k > centre { k } else { k - 1 };
-        let n1 = (slot / width) as i64 - self.k1 as i64;
-        let n2 = (slot % width) as i64 - self.k2 as i64;
-        self.translation(n1, n2)
+    fn around(&self, f: Vec2) -> (Cell, Cell) {
+        let [r1, r2] = self.r;
+        ([ceil_int(-r1 - f.x), floor_int(r1 - f.x)], [ceil_int(-r2 - f.y), floor_int(r2 - f.y)])
     }
 
     #[inline]
-    fn translation(&self, n1: i64, n2: i64) -> Vec2 {
+    fn translation(&self, [n1, n2]: Cell) -> Vec2 {
         self.a * n1 as f64 + self.b * n2 as f64
     }
+}
 
-    /// All translations in [`ImageRange::get`]'s order. `out` keeps its
-    /// allocation: this runs at strain attempts.
-    fn fill(&self, out: &mut Vec<Vec2>) {
-        let (k1, k2) = (self.k1 as i64, self.k2 as i64);
-        out.clear();
-        out.push(Vec2::zeros());
-        for n1 in -k1..=k1 {
-            for n2 in -k2..=k2 {
-                if n1 != 0 || n2 != 0 {
-                    out.push(self.translation(n1, n2));
-                }
-            }
-        }
-    }
+/// `⌊x⌋` as an integer, for the moderate `x` of [`ImageRange::around`]
+/// (`f64::floor` is a library call on the baseline x86-64 target).
+#[inline]
+fn floor_int(x: f64) -> i64 {
+    let t = x as i64;
+    t - i64::from(x < t as f64)
+}
+
+/// `⌈x⌉` as an integer (see [`floor_int`]).
+#[inline]
+fn ceil_int(x: f64) -> i64 {
+    let t = x as i64;
+    t + i64::from(x > t as f64)
 }
 
 #[cfg(test)]
@@ -525,42 +461,29 @@ mod tests {
     use super::*;
 
     #[test]
-    fn strain_trials_answer_as_a_fresh_check() {
+    fn the_image_ranges_hold_every_image_within_reach() {
         use rand::{Rng, SeedableRng};
-        let shape = densest_shapes::families::moon(-0.5).unwrap();
-        let radius = shape.circumradius();
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        let start = crate::start::random_start(&shape, 3, 0.6, &mut rng);
-        let near = Neighbourhood::new(&start, radius);
-        let (mut trial, mut blocker) = (near.clone(), Blocker::default());
-        let mut overlapping = 0;
-        for _ in 0..400 {
-            let mut strained = start.clone();
-            let eps = Matrix2::new(rng.random_range(-0.2..0.05), 0.0, 0.0, rng.random_range(-0.2..0.05));
-            strained.lattice = (Matrix2::identity() + eps) * start.lattice;
-            let fresh = Neighbourhood::new(&strained, radius).any_overlap_within(&shape, SEARCH_TOLERANCE);
-            let found =
-                trial.strained_overlaps(&near, &strained, radius, (&shape, SEARCH_TOLERANCE), &mut blocker);
-            assert_eq!(found, fresh);
-            overlapping += usize::from(found);
-        }
-        assert!(overlapping > 50 && overlapping < 350, "{overlapping} of 400 overlap");
-    }
-
-    #[test]
-    fn image_k_is_the_kth_of_the_list() {
-        for lattice in [
-            Matrix2::from_columns(&[Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0)]),
-            Matrix2::from_columns(&[Vec2::new(3.2, 0.05), Vec2::new(-0.2, 0.9)]),
-            Matrix2::from_columns(&[Vec2::new(0.7, 0.3), Vec2::new(4.1, -2.2)]),
-        ] {
-            let range = ImageRange::new(&lattice, 2.3);
-            let mut list = Vec::new();
-            range.fill(&mut list);
-            assert_eq!(list.len(), range.len());
-            for (k, v) in list.iter().enumerate() {
-                assert_eq!(range.get(k), *v, "image {k}");
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..200 {
+            let a = Vec2::new(rng.random_range(0.5..3.0), rng.random_range(-0.5..0.5));
+            let b = Vec2::new(rng.random_range(-1.5..1.5), rng.random_range(0.3..4.0));
+            let lattice = Matrix2::from_columns(&[a, b]);
+            let reach = rng.random_range(0.5..4.0);
+            let range = ImageRange::new(&lattice, reach);
+            let f = Vec2::new(rng.random_range(-0.5..0.5), rng.random_range(-0.5..0.5));
+            let ([lo1, hi1], [lo2, hi2]) = range.around(f);
+            for n1 in -12i64..=12 {
+                for n2 in -12i64..=12 {
+                    let d = lattice * f + range.translation([n1, n2]);
+                    if d.norm() < reach {
+                        assert!((lo1..=hi1).contains(&n1) && (lo2..=hi2).contains(&n2), "{n1} {n2}");
+                    }
+                }
             }
+        }
+        for x in [-2.5, -2.0, -0.3, 0.0, 0.3, 2.0, 2.5] {
+            assert_eq!(floor_int(x) as f64, x.floor());
+            assert_eq!(ceil_int(x) as f64, x.ceil());
         }
     }
 

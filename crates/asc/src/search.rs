@@ -561,10 +561,12 @@ impl<'a> Search<'a> {
             let eps = strain.sample(max, rng);
             let deformed = (Matrix2::identity() + eps) * self.packing.lattice;
             let (trial, moved) = (&mut self.trial_near, &mut self.trial_packing);
+            trial.clone_from(&self.near);
+            trial.set_lattice(deformed, self.radius);
             moved.clone_from(&self.packing);
             moved.lattice = deformed;
-            let test = (self.shape, SEARCH_TOLERANCE);
-            if !trial.strained_overlaps(&self.near, moved, self.radius, test, &mut self.strain_blocker) {
+            trial.set_positions(moved);
+            if !trial.any_overlap_from(self.shape, SEARCH_TOLERANCE, &mut self.strain_blocker) {
                 if moved.reduce() {
                     trial.set_lattice(moved.lattice, self.radius);
                     trial.set_positions(moved);
