@@ -117,6 +117,39 @@ fn pair_time(a: f64, b: f64, c: f64) -> Option<f64> {
     }
 }
 
+/// Time `u > 0` until two bodies touch, or a NaN or a number `≤ 0` if
+/// they never do, given `a`, `b`, `c` as in [`pair_time`], the contact
+/// distance `sig` and its growth rate `sigp`.
+///
+/// Apart from bodies that overlap by round-off (`c ≤ 0`), the cases of
+/// `pair_time` are merged into one quotient without a branch: whether a
+/// pair approaches is as good as random, and a mispredicted branch costs
+/// more than the square root and the division done for every pair. The
+/// quotient is the one `pair_time` computes, bit for bit.
+#[inline]
+fn contact_time(a: f64, b: f64, c: f64, sig: f64, sigp: f64) -> f64 {
+    if c <= 0.0 {
+        // Overlapping by round-off but already separating faster than the
+        // growth (normal speed ≥ σ'): no collision now or later
+        // (`collide_pair` would leave them alone, and a collision at once
+        // would repeat for ever).
+        if (b >= 0.0 && a >= 0.0) || b + sig * sigp >= (c + sig * sig).max(0.0).sqrt() * sigp {
+            return f64::NAN;
+        }
+        // A collision at once is at u = 0, reported as the smallest u > 0.
+        return pair_time(a, b, c).map_or(f64::NAN, |u| u.max(f64::MIN_POSITIVE));
+    }
+    // With p = √disc + |b|: approaching (b < 0), the first root c / p;
+    // receding, the growth catches up at p / (−a) if a < 0, and the
+    // quotient is ≤ 0 or NaN if a ≥ 0 (never); a negative discriminant
+    // (never) makes p a NaN. The two quotients are blended by weights 1
+    // and 0, exactly (every term is finite), which the compiler cannot turn
+    // back into a branch.
+    let p = (b * b - a * c).sqrt() + b.abs();
+    let s = (b < 0.0) as u8 as f64;
+    (s * c + (1.0 - s) * p) / (s * p - (1.0 - s) * a)
+}
+
 /// First time `u ≥ 0` at which a point at `p` moving with velocity `v`
 /// reaches distance `room − g u` from the origin (from inside).
 #[inline]
@@ -204,6 +237,8 @@ pub struct Simulation {
     last_growth: f64,
     pub(crate) polish: bool,
     pub(crate) phi_scale: f64,
+    /// Whether every size factor is 1 (no enlarged disk).
+    equal_sizes: bool,
 }
 
 fn invalid(name: &'static str, reason: impl Into<String>) -> BilliardsError {
@@ -397,6 +432,7 @@ impl Simulation {
             last_growth: f64::INFINITY,
             polish: params.polish,
             phi_scale: PI * sum_s2 / area,
+            equal_sizes: sizes.iter().all(|&s| s == 1.0),
         };
         for (k, p) in positions.iter().enumerate() {
             // Box–Muller normal velocity components.
@@ -627,6 +663,13 @@ impl Simulation {
 
     /// Body `i`'s next event (bringing its stored centre to now).
     fn next_event(&mut self, i: usize) -> Event {
+        if self.equal_sizes { self.next_event_sized::<true>(i) } else { self.next_event_sized::<false>(i) }
+    }
+
+    /// [`Simulation::next_event`], with `EQUAL` if every size factor is 1
+    /// (the contact distance is then the same for every pair, and its
+    /// terms are computed once).
+    fn next_event_sized<const EQUAL: bool>(&mut self, i: usize) -> Event {
         let now = self.now;
         let bi = {
             let b = &mut self.bodies[i];
@@ -640,9 +683,12 @@ impl Simulation {
         let g = self.g;
         let mut best_t = f64::INFINITY;
         let mut best_kind = K_PAIR;
-        let mut best_other = 0u32;
-        let mut best_ver = 0u32;
 
+        // The earliest contact time over the neighbours (a NaN for never,
+        // which is never earlier), with the partner's trajectory counter
+        // and entry, kept by selects rather than branches: which neighbour
+        // comes first is not predictable.
+        let mut best_tag = 0u64;
         for &entry in self.neighbours.get(i) {
             let j = (entry & INDEX_MASK) as usize;
             let sh = &self.shifts[(entry >> INDEX_BITS) as usize];
@@ -652,31 +698,21 @@ impl Simulation {
             let w1 = bj.v[1] - bi.v[1];
             let d0 = bj.x[0] + bj.v[0] * dtj + (sh[0] - bi.x[0]);
             let d1 = bj.x[1] + bj.v[1] * dtj + (sh[1] - bi.x[1]);
-            let ss = bi.s + bj.s;
+            let ss = if EQUAL { 2.0 } else { bi.s + bj.s };
             let sig = ss * r_now;
             let sigp = ss * g;
             let b = d0 * w0 + d1 * w1 - sig * sigp;
             let a = w0 * w0 + w1 * w1 - sigp * sigp;
-            if b >= 0.0 && a >= 0.0 {
-                continue;
-            }
             let c = d0 * d0 + d1 * d1 - sig * sig;
-            // Overlapping by round-off but already separating faster than
-            // the growth (normal speed ≥ σ'): no collision now or later
-            // (`collide_pair` would leave them alone, and a collision at
-            // once would repeat for ever).
-            if c <= 0.0 && b + sig * sigp >= (c + sig * sig).max(0.0).sqrt() * sigp {
-                continue;
-            }
-            if let Some(u) = pair_time(a, b, c) {
-                let t = now + u;
-                if t < best_t {
-                    best_t = t;
-                    best_other = entry;
-                    best_ver = bj.ver;
-                }
-            }
+            let u = contact_time(a, b, c, sig, sigp);
+            let never = ((u > 0.0) as u64).wrapping_sub(1);
+            let t = f64::from_bits((now + u).to_bits() | never);
+            let tag = (bj.ver as u64) << 32 | entry as u64;
+            best_tag = if t < best_t { tag } else { best_tag };
+            best_t = if t < best_t { t } else { best_t };
         }
+        let mut best_other = best_tag as u32;
+        let best_ver = (best_tag >> 32) as u32;
 
         // Flat walls: gap h = n·x − offset − sR closes at rate g s − n·v.
         let r_i = bi.s * r_now;
@@ -1109,6 +1145,34 @@ mod tests {
         let (w, sp) = (0.05, 0.1);
         let u = pair_time(w * w - sp * sp, d * w - s0 * sp, d * d - s0 * s0).unwrap();
         assert!((d + w * u - (s0 + sp * u)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_branch_free_contact_time_is_pair_time_bit_for_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut signed = || 2.0 * rng.random::<f64>() - 1.0;
+        for k in 0..100_000 {
+            let (d, w) = ([signed(), signed()], [signed(), signed()]);
+            // Gaps from overlapping to far; growth slower and faster than the speeds.
+            let sig = (d[0] * d[0] + d[1] * d[1]).sqrt() * (1.0 + 0.1 * signed());
+            let sigp = if k % 2 == 0 { 0.2 * signed().abs() } else { 3.0 * signed().abs() };
+            let b = d[0] * w[0] + d[1] * w[1] - sig * sigp;
+            let a = w[0] * w[0] + w[1] * w[1] - sigp * sigp;
+            let c = d[0] * d[0] + d[1] * d[1] - sig * sig;
+            let u = contact_time(a, b, c, sig, sigp);
+            let old = if (b >= 0.0 && a >= 0.0)
+                || (c <= 0.0 && b + sig * sigp >= (c + sig * sig).max(0.0).sqrt() * sigp)
+            {
+                None
+            } else {
+                pair_time(a, b, c)
+            };
+            match old {
+                Some(0.0) => assert_eq!(u, f64::MIN_POSITIVE, "{a} {b} {c}"),
+                Some(t) => assert_eq!(u.to_bits(), t.to_bits(), "{a} {b} {c}"),
+                None => assert!(u.is_nan() || u <= 0.0, "{a} {b} {c}: {u}"),
+            }
+        }
     }
 
     #[test]
