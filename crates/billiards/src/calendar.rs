@@ -4,10 +4,11 @@
 //! of buckets covers a horizon ahead of the current bucket, and events
 //! beyond it wait in an overflow list, filed into the ring when the ring
 //! has been served through once (Paul 2007, J. Comput. Phys. 221, 615).
-//! Each bucket is a doubly linked list threaded through the bodies, so
-//! changing a body's event unlinks it and links it elsewhere in constant
-//! time; only the bucket being served is searched for its earliest event,
-//! and it holds a handful. The width is chosen from the events themselves
+//! Each bucket is a circular doubly linked list threaded through the
+//! bodies, with a sentinel node of its own (a body without an event is
+//! linked to itself), so changing a body's event unlinks it and links it
+//! elsewhere in constant time and without a branch; only the bucket being
+//! served is searched for its earliest event, and it holds a handful. The width is chosen from the events themselves
 //! whenever the calendar is refilled (`arrange`).
 
 /// Mean number of events per bucket the width is chosen for.
@@ -19,11 +20,8 @@ const RING_PER_BODY: f64 = 4.0;
 /// Fewest events between two measurements of the event rate.
 const MIN_CHECK: u64 = 256;
 
-/// End of a list; also the `slot` of a body without a (finite) event.
+/// The `slot` of a body without a (finite) event.
 const NONE: u32 = u32::MAX;
-
-/// The `slot` of a body in the bucket being served.
-const CURRENT: u32 = u32::MAX - 1;
 
 /// Largest bucket number used (far beyond any horizon, and small enough
 /// that adding a ring length cannot overflow).
@@ -44,30 +42,28 @@ pub(crate) struct Event {
 }
 
 /// No event.
-pub(crate) const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, kind: 0 };
+#[cfg(test)]
+const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, kind: 0 };
 
-/// A body's event and its place in the calendar.
+/// A body's event and the list holding it.
 #[derive(Clone, Copy, Debug)]
 struct Entry {
     ev: Event,
-    /// Ring slot of the bucket holding the event, `ring.len() − 1` for the
-    /// overflow list, [`CURRENT`] or [`NONE`].
+    /// Ring slot of the bucket holding the event, `ring` for the overflow
+    /// list, `ring + 1` for the bucket being served, or [`NONE`].
     slot: u32,
-    /// Next body in the same list.
-    next: u32,
-    /// Previous body in the same list ([`NONE`] for the first); for a body
-    /// in the current bucket, its position in `current`.
-    prev: u32,
 }
 
 /// One event per body, in buckets of time (see the module docs).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Calendar {
     entries: Vec<Entry>,
-    /// First body of each ring bucket, then of the overflow list (last).
-    heads: Vec<u32>,
-    /// The bodies whose events are in the bucket being served.
-    current: Vec<u32>,
+    /// (next, previous) of every node: the bodies, then the sentinels of
+    /// the ring buckets, of the overflow list and of the bucket being
+    /// served.
+    links: Vec<[u32; 2]>,
+    /// Ring slots (a power of two).
+    ring: usize,
     /// Buckets per unit time.
     inv_width: f64,
     /// Number of the bucket being served.
@@ -87,10 +83,23 @@ pub(crate) struct Calendar {
 }
 
 impl Calendar {
-    /// Ring slots (a power of two).
+    /// Sentinel node of list `slot`.
     #[inline]
-    fn ring_len(&self) -> usize {
-        self.heads.len() - 1
+    fn sentinel(&self, slot: usize) -> usize {
+        self.entries.len() + slot
+    }
+
+    /// Empties list `slot`.
+    #[inline]
+    fn clear(&mut self, slot: usize) {
+        let s = self.sentinel(slot);
+        self.links[s] = [s as u32; 2];
+    }
+
+    /// First node of list `slot` (its sentinel if empty).
+    #[inline]
+    fn front(&self, slot: usize) -> usize {
+        self.links[self.sentinel(slot)][0] as usize
     }
 
     #[inline]
@@ -109,14 +118,13 @@ impl Calendar {
     /// after `now`). The bucket width is the one last measured, or at the
     /// first filling an estimate from the earliest tenth of the events.
     pub fn arrange(&mut self, now: f64, events: impl Iterator<Item = Event>) {
-        let none = Entry { ev: NO_EVENT, slot: NONE, next: NONE, prev: NONE };
         self.entries.clear();
-        self.entries.extend(events.map(|ev| Entry { ev, ..none }));
+        self.entries.extend(events.map(|ev| Entry { ev, slot: NONE }));
         let n = self.entries.len();
         self.check = (n as u64).max(MIN_CHECK);
-        let ring = ((RING_PER_BODY * n as f64) as usize).next_power_of_two();
-        self.heads.clear();
-        self.heads.resize(ring + 1, NONE);
+        self.ring = ((RING_PER_BODY * n as f64) as usize).next_power_of_two();
+        self.links.clear();
+        self.links.extend((0..(n + self.ring + 2) as u32).map(|k| [k; 2]));
         if self.inv_width == 0.0 {
             let mut ahead: Vec<f64> =
                 self.entries.iter().map(|e| e.ev.t - now).filter(|t| t.is_finite()).collect();
@@ -137,17 +145,14 @@ impl Calendar {
 
     /// Files every event afresh into empty buckets, serving from `now`.
     fn refile(&mut self, now: f64) {
-        self.heads.fill(NONE);
-        self.current.clear();
+        for slot in 0..self.ring + 2 {
+            self.clear(slot);
+        }
         self.in_ring = 0;
         self.cur = self.bucket(now);
-        self.end = self.cur + self.ring_len() as u64;
+        self.end = self.cur + self.ring as u64;
         for i in 0..self.entries.len() {
-            if self.entries[i].ev.t.is_finite() {
-                self.file(i);
-            } else {
-                self.entries[i].slot = NONE;
-            }
+            self.file(i);
         }
     }
 
@@ -175,34 +180,17 @@ impl Calendar {
         self.file(i);
     }
 
-    /// Takes body `i` out of the list holding it.
+    /// Takes body `i` out of the list holding it (and links it to itself).
     #[inline]
     fn unlink(&mut self, i: usize) {
-        let Entry { slot, next, prev, .. } = self.entries[i];
-        if slot == NONE {
-            return;
-        }
-        if slot == CURRENT {
-            self.current.swap_remove(prev as usize);
-            if let Some(&moved) = self.current.get(prev as usize) {
-                self.entries[moved as usize].prev = prev;
-            }
-            return;
-        }
-        if prev == NONE {
-            self.heads[slot as usize] = next;
-        } else {
-            self.entries[prev as usize].next = next;
-        }
-        if next != NONE {
-            self.entries[next as usize].prev = prev;
-        }
-        if (slot as usize) < self.ring_len() {
-            self.in_ring -= 1;
-        }
+        let [next, prev] = self.links[i];
+        self.links[prev as usize][0] = next;
+        self.links[next as usize][1] = prev;
+        self.links[i] = [i as u32; 2];
+        self.in_ring -= ((self.entries[i].slot as usize) < self.ring) as usize;
     }
 
-    /// Files body `i` (not in any list) by the time of its event.
+    /// Files body `i` (linked to itself) by the time of its event.
     #[inline]
     fn file(&mut self, i: usize) {
         let t = self.entries[i].ev.t;
@@ -211,24 +199,20 @@ impl Calendar {
             return;
         }
         let b = self.bucket(t);
-        if b <= self.cur {
-            self.entries[i].slot = CURRENT;
-            self.entries[i].prev = self.current.len() as u32;
-            self.current.push(i as u32);
-            return;
-        }
-        let slot = if b < self.end {
+        let slot = if b <= self.cur {
+            self.ring + 1
+        } else if b < self.end {
             self.in_ring += 1;
-            (b as usize) & (self.ring_len() - 1)
+            (b as usize) & (self.ring - 1)
         } else {
-            self.ring_len()
+            self.ring
         };
-        let head = self.heads[slot];
-        if head != NONE {
-            self.entries[head as usize].prev = i as u32;
-        }
-        self.entries[i] = Entry { slot: slot as u32, next: head, prev: NONE, ..self.entries[i] };
-        self.heads[slot] = i as u32;
+        self.entries[i].slot = slot as u32;
+        let s = self.sentinel(slot);
+        let first = self.links[s][0];
+        self.links[i] = [first, s as u32];
+        self.links[first as usize][1] = i as u32;
+        self.links[s][0] = i as u32;
     }
 
     /// The body with the earliest event (of equal times, any), or `None`
@@ -237,32 +221,37 @@ impl Calendar {
         if self.since_pops >= self.check {
             self.retune();
         }
+        let (overflow, current) = (self.ring, self.ring + 1);
+        let cs = self.sentinel(current);
         loop {
-            if let Some(&k) = self.current.first() {
-                let mut best = (self.entries[k as usize].ev.t, k);
-                for &j in &self.current[1..] {
-                    let t = self.entries[j as usize].ev.t;
-                    if t < best.0 {
-                        best = (t, j);
-                    }
+            let mut j = self.front(current);
+            if j != cs {
+                // The earliest by a select, not a branch (as good as random).
+                let (mut best_t, mut best) = (self.entries[j].ev.t, j);
+                j = self.links[j][0] as usize;
+                while j != cs {
+                    let t = self.entries[j].ev.t;
+                    best = if t < best_t { j } else { best };
+                    best_t = if t < best_t { t } else { best_t };
+                    j = self.links[j][0] as usize;
                 }
-                self.last_t = best.0;
+                self.last_t = best_t;
                 self.since_pops += 1;
-                return Some(best.1 as usize);
+                return Some(best);
             }
-            let overflow = self.ring_len();
+            let os = self.sentinel(overflow);
             if self.in_ring > 0 {
                 self.cur += 1;
             } else {
                 // Nothing in the ring: jump to the earliest overflow bucket.
-                let mut j = self.heads[overflow];
-                if j == NONE {
+                let mut j = self.front(overflow);
+                if j == os {
                     return None;
                 }
                 let mut b = LAST_BUCKET;
-                while j != NONE {
-                    b = b.min(self.bucket(self.entries[j as usize].ev.t));
-                    j = self.entries[j as usize].next;
+                while j != os {
+                    b = b.min(self.bucket(self.entries[j].ev.t));
+                    j = self.links[j][0] as usize;
                 }
                 self.cur = b;
                 self.end = b;
@@ -270,24 +259,31 @@ impl Calendar {
             if self.cur >= self.end {
                 // The ring has been served through: it now covers the next
                 // stretch, and the overflow events within it are filed.
-                self.end = self.cur + overflow as u64;
-                let mut j = std::mem::replace(&mut self.heads[overflow], NONE);
-                while j != NONE {
-                    let next = self.entries[j as usize].next;
-                    self.file(j as usize);
+                self.end = self.cur + self.ring as u64;
+                let mut j = self.front(overflow);
+                self.clear(overflow);
+                while j != os {
+                    let next = self.links[j][0] as usize;
+                    self.links[j] = [j as u32; 2];
+                    self.file(j);
                     j = next;
                 }
             }
-            let slot = (self.cur as usize) & (overflow - 1);
-            let mut j = std::mem::replace(&mut self.heads[slot], NONE);
-            while j != NONE {
-                let e = &mut self.entries[j as usize];
-                let next = e.next;
-                e.slot = CURRENT;
-                e.prev = self.current.len() as u32;
-                self.current.push(j);
-                self.in_ring -= 1;
-                j = next;
+            // Serve the bucket: its list becomes the current one.
+            let slot = (self.cur as usize) & (self.ring - 1);
+            let ss = self.sentinel(slot);
+            let [first, last] = self.links[ss];
+            if first as usize != ss {
+                self.links[cs] = [first, last];
+                self.links[first as usize][1] = cs as u32;
+                self.links[last as usize][0] = cs as u32;
+                self.clear(slot);
+                let mut j = first as usize;
+                while j != cs {
+                    self.entries[j].slot = current as u32;
+                    self.in_ring -= 1;
+                    j = self.links[j][0] as usize;
+                }
             }
         }
     }
