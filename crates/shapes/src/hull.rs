@@ -222,9 +222,20 @@ impl Hull {
 /// Whether the hulls of `a` and of `b` (placed by `m`) are apart by at least
 /// `tol` along the direction of either that faces the other's centroid; then
 /// the shapes do not overlap. (One test per pair of forms, each compiled
-/// apart.)
-#[inline]
+/// apart; two triangles, the concave and spiked curved-triangle pairs,
+/// inline in the caller.)
+#[inline(always)]
 pub(crate) fn hulls_apart(a: &Hull, b: &Hull, m: &Motion, tol: f64) -> bool {
+    if let (Hull::Triangle(p), Hull::Triangle(q)) = (a, b) {
+        return apart(p, q, m, tol);
+    }
+    hulls_apart_mixed(a, b, m, tol)
+}
+
+/// [`hulls_apart`] for the other pairs of forms, out of line (inlined,
+/// their code slowed every caller down).
+#[inline(never)]
+fn hulls_apart_mixed(a: &Hull, b: &Hull, m: &Motion, tol: f64) -> bool {
     match a {
         Hull::Triangle(p) => apart_from(p, b, m, tol),
         Hull::Polygon(p) => apart_from(p, b, m, tol),
