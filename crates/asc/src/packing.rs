@@ -357,7 +357,8 @@ impl Neighbourhood {
     /// pairs.)
     #[inline]
     fn hint(&self, blocker: &Blocker) -> Option<(usize, usize, Cell)> {
-        blocker.pair.filter(|p| p.1 < self.positions.len())
+        let n = self.positions.len();
+        blocker.pair.filter(|p| p.0 < n && p.1 < n)
     }
 
     /// Calls `f(i, j, pose)` for every pair within reach (each unordered pair
