@@ -557,13 +557,15 @@ impl<'a> Search<'a> {
 
     fn strain<R: Rng>(&mut self, strain: &mut StrainStep, rng: &mut R) {
         let mut max = strain.max;
+        // The attempts differ only in the lattice: particles, angles and
+        // cached rotations are copied once per step.
+        let (trial, moved) = (&mut self.trial_near, &mut self.trial_packing);
+        trial.clone_from(&self.near);
+        moved.clone_from(&self.packing);
         for attempt in 0..strain.attempts {
             let eps = strain.sample(max, rng);
             let deformed = (Matrix2::identity() + eps) * self.packing.lattice;
-            let (trial, moved) = (&mut self.trial_near, &mut self.trial_packing);
-            trial.clone_from(&self.near);
             trial.set_lattice(deformed, self.radius);
-            moved.clone_from(&self.packing);
             moved.lattice = deformed;
             trial.set_positions(moved);
             if !trial.any_overlap_from(self.shape, SEARCH_TOLERANCE, &mut self.strain_blocker) {
