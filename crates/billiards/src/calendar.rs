@@ -41,10 +41,6 @@ pub(crate) struct Event {
     pub kind: u8,
 }
 
-/// No event.
-#[cfg(test)]
-const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, kind: 0 };
-
 /// A body's event and the list holding it.
 #[derive(Clone, Copy, Debug)]
 struct Entry {
@@ -294,6 +290,9 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    /// No event.
+    const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, kind: 0 };
 
     /// Pops every event in turn (re-filing it as none), checking the order
     /// against a sort, with events re-set at random in between.
