@@ -20,6 +20,7 @@ mod reference;
 mod run_file;
 mod shape_file;
 mod sweep_file;
+mod turns;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
