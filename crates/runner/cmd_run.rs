@@ -128,9 +128,7 @@ struct SeedObserver<'a> {
 pub const TIMED_GAPS: [f64; 2] = [1e-4, 1e-6];
 
 /// How long a seed runs before it offers its core to a seed that is behind.
-/// A hand-over costs about 0.3 ms on the 2-core VMs (waking the other
-/// thread); at 2 ms slices that lost 15 % of the run, at 20 ms about 1 %.
-const SLICE: Duration = Duration::from_millis(20);
+const SLICE: Duration = Duration::from_millis(10);
 
 /// Most threads a run starts; seeds beyond that wait for a free thread.
 const MOST_THREADS: usize = 64;

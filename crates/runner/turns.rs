@@ -8,78 +8,59 @@
 //! finishes the costlier seeds it happened to be given. The seeds' results do
 //! not depend on this: each seed runs on its own random stream, in order.
 
-use std::collections::BTreeMap;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex, MutexGuard};
-use std::thread::Thread;
+use std::collections::BTreeSet;
+use std::sync::{Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 /// The cores shared by the seeds of one run.
 pub struct Turns {
     slice: Duration,
     state: Mutex<Waiting>,
+    changed: Condvar,
 }
 
-/// Free cores and the seeds waiting for one. A core is handed straight to
-/// the first waiter, so there are free cores only while nobody waits.
+/// Free cores and the seeds waiting for one.
 struct Waiting {
     free: usize,
-    /// By `(work done, seed)`, the least work first: the waiting thread and
-    /// the flag that tells it it holds a core.
-    queue: BTreeMap<(u64, u64), (Thread, Arc<AtomicBool>)>,
-}
-
-impl Waiting {
-    /// Gives a core to the first waiter, if any; returns whether it did.
-    fn hand_on(&mut self) -> bool {
-        match self.queue.pop_first() {
-            Some((_, (thread, granted))) => {
-                granted.store(true, Ordering::Release);
-                thread.unpark();
-                true
-            }
-            None => false,
-        }
-    }
-
-    /// Queues the calling thread; the returned flag is set when it holds a core.
-    fn enqueue(&mut self, seed: u64, work: u64) -> Arc<AtomicBool> {
-        let granted = Arc::new(AtomicBool::new(false));
-        self.queue.insert((work, seed), (std::thread::current(), granted.clone()));
-        granted
-    }
-}
-
-/// Sleeps until `granted` is set.
-fn wait_for(granted: &AtomicBool) {
-    while !granted.load(Ordering::Acquire) {
-        std::thread::park();
-    }
+    /// `(work done, seed)`, the least work first.
+    queue: BTreeSet<(u64, u64)>,
 }
 
 impl Turns {
     /// `cores` cores (at least one), offered after every `slice` of running.
     pub fn new(cores: usize, slice: Duration) -> Turns {
-        Turns { slice, state: Mutex::new(Waiting { free: cores.max(1), queue: BTreeMap::new() }) }
+        Turns {
+            slice,
+            state: Mutex::new(Waiting { free: cores.max(1), queue: BTreeSet::new() }),
+            changed: Condvar::new(),
+        }
     }
 
     fn lock(&self) -> MutexGuard<'_, Waiting> {
-        // Every update of the state is complete before code that could
-        // panic runs, so a poisoned lock still holds a consistent state.
+        // The state is two counters that no panicking code can leave half
+        // updated, so a poisoned lock is still consistent.
         self.state.lock().unwrap_or_else(|e| e.into_inner())
     }
 
     /// Waits for a core for `seed`, which has done `work` so far.
     pub fn take(&self, seed: u64, work: u64) -> Turn<'_> {
+        let me = (work, seed);
         let mut s = self.lock();
-        if s.free > 0 {
-            s.free -= 1;
-        } else {
-            let granted = s.enqueue(seed, work);
-            drop(s);
-            wait_for(&granted);
+        s.queue.insert(me);
+        while !(s.free > 0 && s.queue.first() == Some(&me)) {
+            s = self.changed.wait(s).unwrap_or_else(|e| e.into_inner());
+        }
+        s.queue.remove(&me);
+        s.free -= 1;
+        if s.free > 0 && !s.queue.is_empty() {
+            self.changed.notify_all();
         }
         Turn { turns: self, seed, started: Instant::now(), before: Duration::ZERO }
+    }
+
+    fn give_back(&self) {
+        self.lock().free += 1;
+        self.changed.notify_all();
     }
 }
 
@@ -101,18 +82,20 @@ impl Turn<'_> {
         if now - self.started < self.turns.slice {
             return;
         }
-        self.before += now - self.started;
-        self.started = now;
-        let mut s = self.turns.lock();
-        if s.queue.first_key_value().is_none_or(|(&(w, _), _)| w >= work) {
-            // Nobody is behind: keep the core for another slice.
+        let behind = self.turns.lock().queue.first().is_some_and(|&(w, _)| w < work);
+        if !behind {
+            // Keep the core for another slice.
+            self.before += now - self.started;
+            self.started = now;
             return;
         }
-        let granted = s.enqueue(self.seed, work);
-        s.hand_on();
-        drop(s);
-        wait_for(&granted);
-        self.started = Instant::now();
+        let ran = self.before + (now - self.started);
+        self.turns.give_back();
+        let next = self.turns.take(self.seed, work);
+        self.started = next.started;
+        self.before = ran;
+        // `next` is this same hold: only one core must be given back.
+        std::mem::forget(next);
     }
 
     /// Time this seed has held a core, over all its turns.
@@ -123,10 +106,7 @@ impl Turn<'_> {
 
 impl Drop for Turn<'_> {
     fn drop(&mut self) {
-        let mut s = self.turns.lock();
-        if !s.hand_on() {
-            s.free += 1;
-        }
+        self.turns.give_back();
     }
 }
 
