@@ -1,8 +1,7 @@
 //! `densest run FILE [--basis N] [--seeds S] [--set key=value] [--out DIR] [--json]`.
 //!
-//! Seeds run in parallel (rayon), taking turns on the cores, each with its
-//! own random stream derived from its number, so results do not depend on
-//! the thread count. Ctrl-C
+//! Seeds run in parallel (rayon), each with its own random stream derived
+//! from its number, so results do not depend on the thread count. Ctrl-C
 //! stops every seed and still writes the best packing so far, marked as
 //! interrupted.
 
@@ -11,7 +10,6 @@ use crate::picture;
 use crate::reference;
 use crate::run_file::{RunPlan, is_shape_file, load_run, plan_for_shape};
 use crate::shape_file::parse_sets;
-use crate::turns::{Turn, Turns};
 use anyhow::{Result, bail};
 use clap::Args;
 use densest_asc::{Control, Neighbourhood, Observer, Outcome, Packing, Progress, search, search_from_random};
@@ -65,10 +63,10 @@ pub struct SeedResult {
     pub seed: u64,
     /// The search outcome.
     pub outcome: Outcome,
-    /// Time this seed ran on a core.
+    /// Wall time of this seed.
     pub elapsed: Duration,
-    /// Seconds on a core until the best density came within each of
-    /// [`TIMED_GAPS`] of the reference (`None`: never, or no reference).
+    /// Seconds until the best density came within each of [`TIMED_GAPS`]
+    /// of the reference (`None`: never, or no reference).
     pub time_to_gap: [Option<f64>; 2],
 }
 
@@ -110,28 +108,20 @@ pub fn load_start(plan: &RunPlan) -> Result<Option<Packing>> {
     Ok(Some(p))
 }
 
-/// Observer that feeds the progress bar, watches for Ctrl-C and offers the
-/// seed's core to the other seeds at the end of each time slice.
+/// Observer that feeds the progress bar and watches for Ctrl-C.
 struct SeedObserver<'a> {
     bar: &'a ProgressBar,
     best: &'a Mutex<f64>,
     started: Instant,
     shown: &'a AtomicBool,
-    /// Reference density, for the times to reach it.
+    /// Reference density and this seed's start, for the times to reach it.
     reference: Option<f64>,
-    /// Seconds on a core until the best density came within each gap.
+    seed_started: Instant,
     reached: [Option<f64>; 2],
-    turn: Turn<'a>,
 }
 
 /// The gaps below the reference density whose first crossing is timed.
 pub const TIMED_GAPS: [f64; 2] = [1e-4, 1e-6];
-
-/// How long a seed runs before it offers its core to a seed that is behind.
-const SLICE: Duration = Duration::from_millis(10);
-
-/// Most threads a run starts; seeds beyond that wait for a free thread.
-const MOST_THREADS: usize = 64;
 
 impl Observer for SeedObserver<'_> {
     fn cycle(&mut self, p: &Progress) -> Control {
@@ -141,7 +131,7 @@ impl Observer for SeedObserver<'_> {
         if let Some(r) = self.reference {
             for (slot, gap) in self.reached.iter_mut().zip(TIMED_GAPS) {
                 if slot.is_none() && r - p.best_phi < gap {
-                    *slot = Some(self.turn.on_core().as_secs_f64());
+                    *slot = Some(self.seed_started.elapsed().as_secs_f64());
                 }
             }
         }
@@ -157,13 +147,11 @@ impl Observer for SeedObserver<'_> {
             }
             self.bar.tick();
         }
-        self.turn.offer(p.trial_moves);
         Control::Continue
     }
 }
 
-/// Runs every seed of the plan, all of them taking turns on rayon's number
-/// of cores (see [`crate::turns`]).
+/// Runs every seed of the plan in parallel.
 pub fn run_seeds(
     plan: &RunPlan,
     start: Option<&Packing>,
@@ -174,36 +162,35 @@ pub fn run_seeds(
     let shown = AtomicBool::new(false);
     let started = Instant::now();
     let shape = &plan.shape.shape;
-    let turns = Turns::new(rayon::current_num_threads(), SLICE);
-    let run_one = |seed: u64| {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut obs = SeedObserver {
-            bar,
-            best: &best,
-            started,
-            shown: &shown,
-            reference,
-            reached: [None; 2],
-            turn: turns.take(seed, 0),
-        };
-        let outcome = match start {
-            Some(p) => search(shape, p.clone(), &plan.schedule, &mut rng, &mut obs),
-            None => {
-                search_from_random(shape, plan.basis, plan.start_density, &plan.schedule, &mut rng, &mut obs)
-            }
-        };
-        bar.inc(1);
-        SeedResult { seed, outcome, elapsed: obs.turn.on_core(), time_to_gap: obs.reached }
-    };
-    let threads = usize::try_from(plan.seeds).unwrap_or(usize::MAX).min(MOST_THREADS);
-    let numbers: Vec<u64> = (1..=plan.seeds).collect();
-    // One seed per job, so that every thread holds a seed of its own.
-    let seeds = || numbers.par_iter().with_max_len(1).map(|&seed| run_one(seed)).collect::<Vec<_>>();
-    let mut results = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
-        Ok(pool) => pool.install(seeds),
-        // Without threads of its own the run still works, one seed per core.
-        Err(_) => seeds(),
-    };
+    let mut results: Vec<SeedResult> = (1..=plan.seeds)
+        .into_par_iter()
+        .map(|seed| {
+            let t0 = Instant::now();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut obs = SeedObserver {
+                bar,
+                best: &best,
+                started,
+                shown: &shown,
+                reference,
+                seed_started: t0,
+                reached: [None; 2],
+            };
+            let outcome = match start {
+                Some(p) => search(shape, p.clone(), &plan.schedule, &mut rng, &mut obs),
+                None => search_from_random(
+                    shape,
+                    plan.basis,
+                    plan.start_density,
+                    &plan.schedule,
+                    &mut rng,
+                    &mut obs,
+                ),
+            };
+            bar.inc(1);
+            SeedResult { seed, outcome, elapsed: t0.elapsed(), time_to_gap: obs.reached }
+        })
+        .collect();
     results.sort_by_key(|r| r.seed);
     results
 }

@@ -20,7 +20,6 @@ mod reference;
 mod run_file;
 mod shape_file;
 mod sweep_file;
-mod turns;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
