@@ -30,6 +30,7 @@
 use crate::convex::{Motion, RectStar};
 use crate::edge::{Edge, Vec2, cross};
 use crate::shape::Shape;
+use crate::star::stars_overlap;
 
 /// A disk `(centre, radius)`.
 type Disk = (Vec2, f64);
@@ -144,9 +145,11 @@ impl Form {
 /// Whether a corner of `b` (placed by `m`) lies deeper than `tol` inside
 /// `a`, or one of `a` inside `b`; either proves overlap. A corner farther
 /// from the other's centroid than its interior reaches (tested in the
-/// corner's own frame) is not moved.
+/// corner's own frame) is not moved. Two shapes with stars (which have no
+/// interior) get the proof of [`crate::star`] instead, their centroids `d2`
+/// apart squared.
 #[inline]
-pub(crate) fn corner_inside(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
+pub(crate) fn corner_inside(a: &Shape, b: &Shape, m: &Motion, tol: f64, d2: f64) -> bool {
     // |R v + t| = |v − o| with o = −Rᵀt, a's centroid in b's frame.
     if let Some(ia) = &a.interior {
         let inv = m.inverse();
@@ -156,6 +159,8 @@ pub(crate) fn corner_inside(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool 
                 return true;
             }
         }
+    } else if let (Some(sa), Some(sb)) = (&a.star, &b.star) {
+        return sa.within_reach(sb, d2) && stars_overlap(sa, sb, m, tol);
     }
     if let Some(ib) = &b.interior {
         let inv = m.inverse();

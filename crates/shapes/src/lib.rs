@@ -24,6 +24,7 @@ mod intersect;
 mod overlap;
 mod placed;
 mod shape;
+mod star;
 
 pub use convex::ConvexPolygon;
 pub use edge::{Arc, Edge, Segment, Vec2};

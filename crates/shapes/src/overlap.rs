@@ -143,7 +143,7 @@ pub fn overlaps_within(a: &Shape, b: &Shape, b_in_a: &Pose, relative_tolerance: 
             (Some(x), Some(y)) => convex_arcs_overlap(x, y, &m, tol),
             _ => match (&a.hull, &b.hull) {
                 (Some(x), Some(y)) if d2 >= far * far && hulls_apart(x, y, &m, tol) => false,
-                _ => corner_inside(a, b, &m, tol) || general_overlap(a, b, &m, tol),
+                _ => corner_inside(a, b, &m, tol, d2) || general_overlap(a, b, &m, tol),
             },
         },
     }

@@ -9,6 +9,7 @@ use crate::hull::Hull;
 use crate::interior::Interior;
 use crate::intersect::{edge_distance, edge_intersections};
 use crate::placed::Placed;
+use crate::star::Star;
 use std::f64::consts::PI;
 
 /// Relative tolerance for closure and on-circle checks when a boundary is
@@ -71,6 +72,9 @@ pub struct Shape {
     pub(crate) hull: Option<Hull>,
     /// The interior in closed form, when the shape has one.
     pub(crate) interior: Option<Interior>,
+    /// Radial spikes and their cores, for the overlap proof of
+    /// [`crate::star`].
+    pub(crate) star: Option<Star>,
     /// Corners for the overlap proof of [`crate::interior`]: the convex
     /// boundary vertices other than spike bases, and the spike tips,
     /// farthest from the centroid first. (Reflex vertices and spike bases
@@ -172,6 +176,7 @@ impl Shape {
             convex_arcs: None,
             hull: None,
             interior: None,
+            star: None,
             corners: Vec::new(),
         };
         shape.pieces = monotone_pieces(&shape.boundary);
@@ -202,6 +207,7 @@ impl Shape {
             shape.all_edges.iter().map(|(e, _, _)| e.max_distance_from_origin()).fold(0.0, f64::max);
         shape.inradius =
             if shape.contains(Vec2::zeros()) { shape.boundary_distance(Vec2::zeros()) } else { 0.0 };
+        shape.star = Star::new(&shape.boundary, &shape.spikes, shape.contains(Vec2::zeros()));
         shape.convex = shape.spikes.is_empty() && is_convex(&shape.boundary);
         shape.centrally_symmetric = is_centrally_symmetric(&shape, tol);
         shape.deep_point = deepest_sample(&shape);
