@@ -24,6 +24,7 @@ mod intersect;
 mod overlap;
 mod placed;
 mod shape;
+mod spiked;
 mod star;
 
 pub use convex::ConvexPolygon;

@@ -39,6 +39,7 @@ use crate::interior::corner_inside;
 use crate::intersect::edge_distance;
 use crate::placed::Placed;
 use crate::shape::{Collider, Shape};
+use crate::spiked::spiked_overlap;
 
 /// Touching tolerance, relative to the larger circumradius of the pair.
 ///
@@ -175,7 +176,7 @@ fn pieces_overlap(
 
 /// Outcome of testing one pair of edges.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum Crossing {
+pub(crate) enum Crossing {
     /// They do not meet (or only touch tangentially).
     None,
     /// They cross transversally away from both edges' ends.
@@ -186,6 +187,17 @@ enum Crossing {
 }
 
 pub(crate) fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
+    if let (Some(x), Some(y)) = (&a.spiked, &b.spiked)
+        && let Some(outcome) = spiked_overlap(a, b, x, y, m, tol)
+    {
+        return outcome;
+    }
+    edge_pairs_overlap(a, b, m, tol)
+}
+
+/// The edge-pair search of [`general_overlap`], for any two shapes.
+#[inline(always)]
+pub(crate) fn edge_pairs_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
     let mut near_end = false;
     // Each edge of b whose bounding circle reaches a's is tested against the
     // edges of a whose circles and rectangles its own meet; it is moved into
@@ -230,7 +242,7 @@ pub(crate) fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> boo
 
 /// After a near-end crossing: overlap if any vertex of either shape (spike
 /// tips included) lies deeper than `tol` inside the other.
-fn vertex_contact_overlaps(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
+pub(crate) fn vertex_contact_overlaps(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
     let inv = m.inverse();
     let a_in_b = a.all_edges.iter().map(|(e, _, _)| e).flat_map(|e| [e.from(), e.to()]);
     for v in a_in_b {
@@ -250,7 +262,8 @@ fn vertex_contact_overlaps(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
 /// With no boundary crossing, the shapes overlap only if one contains the
 /// other. A shape can contain another only if it is at least as large; two
 /// shapes of equal area can then only coincide, which puts their centroids
-/// together.
+/// together. (Out of line: it is reached only after the edge-pair search.)
+#[inline(never)]
 fn containment(a: &Shape, b: &Shape, m: &Motion) -> bool {
     let d = m.t.norm();
     let scale = a.circumradius().max(b.circumradius());
@@ -269,8 +282,8 @@ fn containment(a: &Shape, b: &Shape, m: &Motion) -> bool {
 fn crossing(e1: &Placed, e2: &Placed, tol: f64) -> Crossing {
     match (e1.arc, e2.arc) {
         (true, true) => arc_arc(e1, e2, tol),
-        (true, false) => segment_arc(e2, e1, tol),
-        (false, true) => segment_arc(e1, e2, tol),
+        (true, false) => segment_arc(e2.from, e2.box_u, e2.len, e1, tol),
+        (false, true) => segment_arc(e1.from, e1.box_u, e1.len, e2, tol),
         (false, false) => segment_segment(e1.from, e1.to, e2.from, e2.to, tol),
     }
 }
@@ -278,7 +291,7 @@ fn crossing(e1: &Placed, e2: &Placed, tol: f64) -> Crossing {
 /// Segment–segment: proper when each segment's ends lie strictly on opposite
 /// sides of the other's line, by more than `tol`.
 #[inline]
-fn segment_segment(p1: Vec2, p2: Vec2, q1: Vec2, q2: Vec2, tol: f64) -> Crossing {
+pub(crate) fn segment_segment(p1: Vec2, p2: Vec2, q1: Vec2, q2: Vec2, tol: f64) -> Crossing {
     let d = p2 - p1;
     let e = q2 - q1;
     let lp = d.norm();
@@ -329,8 +342,7 @@ fn on_arc(a: &Placed, x: Vec2, tol: f64) -> Option<bool> {
 }
 
 #[inline]
-fn segment_arc(segment: &Placed, a: &Placed, tol: f64) -> Crossing {
-    let (p1, u, len) = (segment.from, segment.box_u, segment.len);
+pub(crate) fn segment_arc(p1: Vec2, u: Vec2, len: f64, a: &Placed, tol: f64) -> Crossing {
     let w = a.center - p1;
     let h = cross(u, w);
     let r = a.radius;

@@ -9,6 +9,7 @@ use crate::hull::Hull;
 use crate::interior::Interior;
 use crate::intersect::{edge_distance, edge_intersections};
 use crate::placed::Placed;
+use crate::spiked::Spiked;
 use crate::star::Star;
 use std::f64::consts::PI;
 
@@ -75,6 +76,8 @@ pub struct Shape {
     /// Radial spikes and their cores, for the overlap proof of
     /// [`crate::star`].
     pub(crate) star: Option<Star>,
+    /// A small body and up to three spikes, in the form of [`crate::spiked`].
+    pub(crate) spiked: Option<Spiked>,
     /// Corners for the overlap proof of [`crate::interior`]: the convex
     /// boundary vertices other than spike bases, and the spike tips,
     /// farthest from the centroid first. (Reflex vertices and spike bases
@@ -177,6 +180,7 @@ impl Shape {
             hull: None,
             interior: None,
             star: None,
+            spiked: None,
             corners: Vec::new(),
         };
         shape.pieces = monotone_pieces(&shape.boundary);
@@ -207,6 +211,7 @@ impl Shape {
             shape.all_edges.iter().map(|(e, _, _)| e.max_distance_from_origin()).fold(0.0, f64::max);
         shape.inradius =
             if shape.contains(Vec2::zeros()) { shape.boundary_distance(Vec2::zeros()) } else { 0.0 };
+        shape.spiked = Spiked::new(&shape.boundary, &shape.spikes);
         shape.star = Star::new(&shape.boundary, &shape.spikes, shape.contains(Vec2::zeros()));
         shape.convex = shape.spikes.is_empty() && is_convex(&shape.boundary);
         shape.centrally_symmetric = is_centrally_symmetric(&shape, tol);

@@ -168,7 +168,7 @@ fn rays_overlap(ra: &Ray, rb: &Ray, w: Vec2, t: Vec2, tol: f64) -> bool {
 mod tests {
     use super::*;
     use crate::families::{curved_triangle, fat_cross};
-    use crate::overlap::{CONTACT_TOLERANCE, general_overlap};
+    use crate::overlap::{CONTACT_TOLERANCE, edge_pairs_overlap};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
     use std::f64::consts::TAU;
@@ -203,7 +203,7 @@ mod tests {
                 let m = Motion { c: theta.cos(), s: theta.sin(), t: Vec2::new(r * phi.cos(), r * phi.sin()) };
                 if stars_overlap(sa, sb, &m, tol) {
                     proofs += 1;
-                    assert!(general_overlap(&a, &b, &m, tol), "k={ka}, {kb}: {m:?}");
+                    assert!(edge_pairs_overlap(&a, &b, &m, tol), "k={ka}, {kb}: {m:?}");
                 }
             }
             assert!(proofs > 1000, "k={ka}, {kb}: {proofs} proofs");

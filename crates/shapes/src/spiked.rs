@@ -1,0 +1,206 @@
+//! The edge-pair search of [`crate::overlap`] for two shapes that are a
+//! small body (up to three boundary edges) and up to three spikes (the
+//! spiked curved triangles), when their bodies are apart.
+//!
+//! With the disks about the centroids that hold the bodies apart by more
+//! than the tolerance, no body edge can meet the other body, neither shape
+//! can contain the other, and a spike can meet the other's body only if its
+//! bounding circle reaches that disk; distances between a centroid and the
+//! other's spike centres are the same in either frame, so these filters move
+//! nothing. Every pair they keep is tested as the general search tests it,
+//! after the same bounding-circle test, a spike moved into the other's frame
+//! once; the decision is the general one (a proper crossing, else a vertex
+//! contact with a vertex deeper than the tolerance). On the bench's uniform
+//! poses of the spiked curved triangle, two thirds of those that reach the
+//! search have their bodies apart, and three quarters of these do not
+//! overlap: the general search tried every edge of one against the other's
+//! circle and rectangle filters for them.
+
+use crate::convex::Motion;
+use crate::edge::{Edge, Segment, Vec2};
+use crate::overlap::{Crossing, segment_arc, segment_segment, vertex_contact_overlaps};
+use crate::placed::Placed;
+use crate::shape::Shape;
+
+/// A shape of one to three boundary edges and one to three spikes, each
+/// list's last repeated to fill its array (which changes no outcome).
+#[derive(Clone, Debug)]
+pub(crate) struct Spiked {
+    spikes: [Placed; 3],
+    body: [Placed; 3],
+    /// Radius of the disk about the centroid that holds the boundary.
+    body_reach: f64,
+}
+
+impl Spiked {
+    /// The parts of a shape with this boundary and these spikes, when it has
+    /// the form.
+    pub(crate) fn new(boundary: &[Edge], spikes: &[Segment]) -> Option<Spiked> {
+        if spikes.is_empty() || spikes.len() > 3 || boundary.len() > 3 {
+            return None;
+        }
+        let fill =
+            |edges: Vec<Placed>| -> [Placed; 3] { std::array::from_fn(|i| edges[i.min(edges.len() - 1)]) };
+        Some(Spiked {
+            spikes: fill(spikes.iter().map(|s| Placed::new(&Edge::Spike(*s))).collect()),
+            body: fill(boundary.iter().map(Placed::new).collect()),
+            body_reach: boundary.iter().map(Edge::max_distance_from_origin).fold(0.0, f64::max),
+        })
+    }
+}
+
+/// A spike moved into the other shape's frame: what the crossing tests read
+/// of it.
+struct Stick {
+    from: Vec2,
+    to: Vec2,
+    u: Vec2,
+    len: f64,
+}
+
+impl Stick {
+    #[inline(always)]
+    fn moved(s: &Placed, m: &Motion) -> Stick {
+        let u = s.box_u;
+        Stick {
+            from: m.apply(s.from),
+            to: m.apply(s.to),
+            u: Vec2::new(m.c * u.x - m.s * u.y, m.s * u.x + m.c * u.y),
+            len: s.len,
+        }
+    }
+
+    /// The general search's crossing of an edge `e` of the other shape and
+    /// this spike (`first`: the spike belongs to the search's first shape).
+    #[inline(always)]
+    fn crossing(&self, e: &Placed, first: bool, tol: f64) -> Crossing {
+        if e.arc {
+            segment_arc(self.from, self.u, self.len, e, tol)
+        } else if first {
+            segment_segment(self.from, self.to, e.from, e.to, tol)
+        } else {
+            segment_segment(e.from, e.to, self.from, self.to, tol)
+        }
+    }
+}
+
+/// Folds the crossing of `stick` and each of `edges` whose bounding circle
+/// meets the stick's (centre `c`, radius `rb` with the tolerance) into
+/// `near_end`; true at a proper crossing. (Out of line: inlined, the loads
+/// of the edges were hoisted out of the spike loops into a long prologue.)
+#[inline(never)]
+fn crosses(
+    stick: &Stick,
+    c: Vec2,
+    rb: f64,
+    edges: &[Placed],
+    first: bool,
+    tol: f64,
+    near_end: &mut bool,
+) -> bool {
+    for e in edges {
+        let r = e.bound_radius + rb;
+        if (e.bound_center - c).norm_squared() < r * r {
+            match stick.crossing(e, first, tol) {
+                Crossing::Proper => return true,
+                Crossing::NearEnd => *near_end = true,
+                Crossing::None => {}
+            }
+        }
+    }
+    false
+}
+
+/// The decision of [`crate::overlap::general_overlap`] for `b` placed by `m`
+/// against `a`, both of the form, when their bodies are apart (else `None`).
+#[inline(never)]
+pub(crate) fn spiked_overlap(
+    a: &Shape,
+    b: &Shape,
+    sa: &Spiked,
+    sb: &Spiked,
+    m: &Motion,
+    tol: f64,
+) -> Option<bool> {
+    let t = m.t;
+    let bodies = sa.body_reach + sb.body_reach + 4.0 * tol;
+    if t.norm_squared() <= bodies * bodies {
+        return None;
+    }
+    let mut near_end = false;
+    // a's centroid in b's frame.
+    let o = m.rotate_back(-t);
+    let ra = a.circumradius() + tol;
+    // b's spikes against a's spikes and body, in a's frame.
+    for s in &sb.spikes {
+        let rb = s.bound_radius + tol;
+        let reach = ra + s.bound_radius;
+        let d2 = (s.bound_center - o).norm_squared();
+        if d2 >= reach * reach {
+            continue;
+        }
+        let c = m.apply(s.bound_center);
+        let stick = Stick::moved(s, m);
+        let body = sa.body_reach + s.bound_radius + 4.0 * tol;
+        if crosses(&stick, c, rb, &sa.spikes, false, tol, &mut near_end)
+            || (d2 < body * body && crosses(&stick, c, rb, &sa.body, false, tol, &mut near_end))
+        {
+            return Some(true);
+        }
+    }
+    // a's spikes against b's body, in b's frame.
+    let inv = m.inverse();
+    for s in &sa.spikes {
+        let rb = s.bound_radius + tol;
+        let body = sb.body_reach + s.bound_radius + 4.0 * tol;
+        if (s.bound_center - t).norm_squared() >= body * body {
+            continue;
+        }
+        let stick = Stick::moved(s, &inv);
+        if crosses(&stick, inv.apply(s.bound_center), rb, &sb.body, true, tol, &mut near_end) {
+            return Some(true);
+        }
+    }
+    // Each shape's body lies in its disk, away from the other's: neither
+    // holds the other's deep point, so the containment test is false.
+    Some(near_end && vertex_contact_overlaps(a, b, m, tol))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::families::curved_triangle;
+    use crate::overlap::{CONTACT_TOLERANCE, edge_pairs_overlap};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use std::f64::consts::TAU;
+
+    #[test]
+    fn decides_as_the_edge_pair_search() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for (ka, kb) in [(-1.0, -1.0), (-0.8, -5.0), (-5.0, -1.0)] {
+            let (a, b) = (curved_triangle(ka).unwrap(), curved_triangle(kb).unwrap());
+            let (sa, sb) = (a.spiked.as_ref().unwrap(), b.spiked.as_ref().unwrap());
+            let reach = a.circumradius() + b.circumradius();
+            let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
+            let (mut decided, mut overlapping) = (0, 0);
+            for _ in 0..20_000 {
+                let (r, phi, theta) = (
+                    reach * rng.random::<f64>().sqrt(),
+                    TAU * rng.random::<f64>(),
+                    TAU * rng.random::<f64>(),
+                );
+                let m = Motion { c: theta.cos(), s: theta.sin(), t: Vec2::new(r * phi.cos(), r * phi.sin()) };
+                if let Some(outcome) = spiked_overlap(&a, &b, sa, sb, &m, tol) {
+                    assert_eq!(outcome, edge_pairs_overlap(&a, &b, &m, tol), "k={ka}, {kb}: {m:?}");
+                    decided += 1;
+                    overlapping += outcome as usize;
+                }
+            }
+            assert!(
+                decided > 5000 && overlapping > 100,
+                "k={ka}, {kb}: {decided} decided, {overlapping} overlap"
+            );
+        }
+    }
+}
