@@ -187,10 +187,8 @@ pub(crate) enum Crossing {
 }
 
 pub(crate) fn general_overlap(a: &Shape, b: &Shape, m: &Motion, tol: f64) -> bool {
-    if let (Some(x), Some(y)) = (&a.spiked, &b.spiked)
-        && let Some(outcome) = spiked_overlap(a, b, x, y, m, tol)
-    {
-        return outcome;
+    if let (Some(x), Some(y)) = (&a.spiked, &b.spiked) {
+        return spiked_overlap(a, b, x, y, m, tol);
     }
     edge_pairs_overlap(a, b, m, tol)
 }
@@ -264,7 +262,7 @@ pub(crate) fn vertex_contact_overlaps(a: &Shape, b: &Shape, m: &Motion, tol: f64
 /// shapes of equal area can then only coincide, which puts their centroids
 /// together. (Out of line: it is reached only after the edge-pair search.)
 #[inline(never)]
-fn containment(a: &Shape, b: &Shape, m: &Motion) -> bool {
+pub(crate) fn containment(a: &Shape, b: &Shape, m: &Motion) -> bool {
     let d = m.t.norm();
     let scale = a.circumradius().max(b.circumradius());
     let same_area = (a.area() - b.area()).abs() <= 1e-9 * a.area().max(b.area());
@@ -279,7 +277,7 @@ fn containment(a: &Shape, b: &Shape, m: &Motion) -> bool {
 }
 
 #[inline]
-fn crossing(e1: &Placed, e2: &Placed, tol: f64) -> Crossing {
+pub(crate) fn crossing(e1: &Placed, e2: &Placed, tol: f64) -> Crossing {
     match (e1.arc, e2.arc) {
         (true, true) => arc_arc(e1, e2, tol),
         (true, false) => segment_arc(e2.from, e2.box_u, e2.len, e1, tol),

@@ -1,24 +1,27 @@
 //! The edge-pair search of [`crate::overlap`] for two shapes that are a
 //! small body (up to three boundary edges) and up to three spikes (the
-//! spiked curved triangles), when their bodies are apart.
+//! spiked curved triangles), by parts.
 //!
-//! With the disks about the centroids that hold the bodies apart by more
-//! than the tolerance, no body edge can meet the other body, neither shape
-//! can contain the other, and a spike can meet the other's body only if its
-//! bounding circle reaches that disk; distances between a centroid and the
-//! other's spike centres are the same in either frame, so these filters move
-//! nothing. Every pair they keep is tested as the general search tests it,
-//! after the same bounding-circle test, a spike moved into the other's frame
-//! once; the decision is the general one (a proper crossing, else a vertex
-//! contact with a vertex deeper than the tolerance). On the bench's uniform
-//! poses of the spiked curved triangle, two thirds of those that reach the
-//! search have their bodies apart, and three quarters of these do not
-//! overlap: the general search tried every edge of one against the other's
-//! circle and rectangle filters for them.
+//! A spike can meet the other's body only if its bounding circle reaches the
+//! disk about the other's centroid that holds the body, and the bodies only
+//! if those disks meet; distances between a centroid and the other's spike
+//! centres are the same in either frame, so these filters move nothing. Each
+//! spike of one shape is tested against the other's spikes and, past that
+//! filter, its body, after the general search's bounding-circle test, the
+//! spike moved into the other's frame once; then, if the bodies' disks meet,
+//! the body edges as the general search pairs them. The decision is the
+//! general one: a proper crossing, else a vertex contact with a vertex
+//! deeper than the tolerance, else containment, which with the bodies'
+//! disks apart cannot be. On the bench's uniform poses of the spiked curved
+//! triangle that reach the search, two thirds have their bodies apart, which
+//! leaves six spike pairs and up to eighteen spike and body pairs of the
+//! general search's thirty-six.
 
 use crate::convex::Motion;
 use crate::edge::{Edge, Segment, Vec2};
-use crate::overlap::{Crossing, segment_arc, segment_segment, vertex_contact_overlaps};
+use crate::overlap::{
+    Crossing, containment, crossing, segment_arc, segment_segment, vertex_contact_overlaps,
+};
 use crate::placed::Placed;
 use crate::shape::Shape;
 
@@ -112,21 +115,12 @@ fn crosses(
 }
 
 /// The decision of [`crate::overlap::general_overlap`] for `b` placed by `m`
-/// against `a`, both of the form, when their bodies are apart (else `None`).
+/// against `a`, both of the form.
 #[inline(never)]
-pub(crate) fn spiked_overlap(
-    a: &Shape,
-    b: &Shape,
-    sa: &Spiked,
-    sb: &Spiked,
-    m: &Motion,
-    tol: f64,
-) -> Option<bool> {
+pub(crate) fn spiked_overlap(a: &Shape, b: &Shape, sa: &Spiked, sb: &Spiked, m: &Motion, tol: f64) -> bool {
     let t = m.t;
     let bodies = sa.body_reach + sb.body_reach + 4.0 * tol;
-    if t.norm_squared() <= bodies * bodies {
-        return None;
-    }
+    let apart = t.norm_squared() > bodies * bodies;
     let mut near_end = false;
     // a's centroid in b's frame.
     let o = m.rotate_back(-t);
@@ -145,7 +139,7 @@ pub(crate) fn spiked_overlap(
         if crosses(&stick, c, rb, &sa.spikes, false, tol, &mut near_end)
             || (d2 < body * body && crosses(&stick, c, rb, &sa.body, false, tol, &mut near_end))
         {
-            return Some(true);
+            return true;
         }
     }
     // a's spikes against b's body, in b's frame.
@@ -158,12 +152,36 @@ pub(crate) fn spiked_overlap(
         }
         let stick = Stick::moved(s, &inv);
         if crosses(&stick, inv.apply(s.bound_center), rb, &sb.body, true, tol, &mut near_end) {
-            return Some(true);
+            return true;
         }
+    }
+    // The bodies, if their disks meet.
+    if !apart {
+        for eb in &sb.body {
+            let cb = m.apply(eb.bound_center);
+            let (box_center, box_u) = eb.moved_box(m);
+            let rb = eb.bound_radius + tol;
+            let mut moved = None;
+            for ea in &sa.body {
+                let r = ea.bound_radius + rb;
+                if (ea.bound_center - cb).norm_squared() >= r * r
+                    || ea.boxes_apart(box_center, box_u, eb.box_half, tol)
+                {
+                    continue;
+                }
+                let eb = moved.get_or_insert_with(|| eb.moved(m, cb, box_center, box_u));
+                match crossing(ea, eb, tol) {
+                    Crossing::Proper => return true,
+                    Crossing::NearEnd => near_end = true,
+                    Crossing::None => {}
+                }
+            }
+        }
+        return near_end && vertex_contact_overlaps(a, b, m, tol) || containment(a, b, m);
     }
     // Each shape's body lies in its disk, away from the other's: neither
     // holds the other's deep point, so the containment test is false.
-    Some(near_end && vertex_contact_overlaps(a, b, m, tol))
+    near_end && vertex_contact_overlaps(a, b, m, tol)
 }
 
 #[cfg(test)]
@@ -183,7 +201,7 @@ mod tests {
             let (sa, sb) = (a.spiked.as_ref().unwrap(), b.spiked.as_ref().unwrap());
             let reach = a.circumradius() + b.circumradius();
             let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
-            let (mut decided, mut overlapping) = (0, 0);
+            let mut overlapping = 0;
             for _ in 0..20_000 {
                 let (r, phi, theta) = (
                     reach * rng.random::<f64>().sqrt(),
@@ -191,16 +209,11 @@ mod tests {
                     TAU * rng.random::<f64>(),
                 );
                 let m = Motion { c: theta.cos(), s: theta.sin(), t: Vec2::new(r * phi.cos(), r * phi.sin()) };
-                if let Some(outcome) = spiked_overlap(&a, &b, sa, sb, &m, tol) {
-                    assert_eq!(outcome, edge_pairs_overlap(&a, &b, &m, tol), "k={ka}, {kb}: {m:?}");
-                    decided += 1;
-                    overlapping += outcome as usize;
-                }
+                let outcome = spiked_overlap(&a, &b, sa, sb, &m, tol);
+                assert_eq!(outcome, edge_pairs_overlap(&a, &b, &m, tol), "k={ka}, {kb}: {m:?}");
+                overlapping += outcome as usize;
             }
-            assert!(
-                decided > 5000 && overlapping > 100,
-                "k={ka}, {kb}: {decided} decided, {overlapping} overlap"
-            );
+            assert!(overlapping > 1000, "k={ka}, {kb}: {overlapping} overlap");
         }
     }
 }
