@@ -37,6 +37,9 @@ pub(crate) struct Event {
     pub other: u32,
     /// Pair: the partner's trajectory counter at the prediction.
     pub ver: u32,
+    /// Pair: the place of the partner's entry in the body's neighbour list
+    /// at the prediction.
+    pub at: u32,
     /// What happens (one of the `K_…` codes of `sim`).
     pub kind: u8,
 }
@@ -292,7 +295,7 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     /// No event.
-    const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, kind: 0 };
+    const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, at: 0, kind: 0 };
 
     /// Pops every event in turn (re-filing it as none), checking the order
     /// against a sort, with events re-set at random in between.

@@ -198,6 +198,9 @@ pub struct Simulation {
     /// Per body: its neighbours, each `j | code << INDEX_BITS`, where body
     /// `j`'s image shifted by `shifts[code]` is the one near this body.
     neighbours: Grid,
+    /// Per body, entry by entry with `neighbours`: the place of this body's
+    /// entry in the neighbour's list.
+    backs: Grid,
     /// Per body: centre when its neighbour list was built.
     anchors: Vec<[f64; 2]>,
     /// Per body: radius of its reach disk about the anchor.
@@ -406,6 +409,7 @@ impl Simulation {
             wraps: [wrap_table(m[0], frame.periodic[0]), wrap_table(m[1], frame.periodic[1])],
             shifts,
             neighbours: Grid::new(n, 16),
+            backs: Grid::new(n, 16),
             anchors: vec![[0.0; 2]; n],
             reach: vec![0.0; n],
             skin,
@@ -555,6 +559,7 @@ impl Simulation {
         }
         self.cells = Grid::new(self.m[0] * self.m[1], self.cells.cap);
         self.neighbours = Grid::new(n, self.neighbours.cap);
+        self.backs = Grid::new(n, self.backs.cap);
         let r = self.radius();
         for k in 0..n {
             let b = &mut self.bodies[k];
@@ -565,10 +570,18 @@ impl Simulation {
         for k in 0..n {
             self.collect_neighbours(k, false);
         }
+        for i in 0..n {
+            for k in 0..self.neighbours.get(i).len() {
+                let j = (self.neighbours.get(i)[k] & INDEX_MASK) as usize;
+                let back = self.neighbours.get(j).iter().position(|&e| e & INDEX_MASK == i as u32);
+                self.backs.set(i, k, back.expect("neighbour lists are symmetric") as u32);
+            }
+        }
     }
 
     /// Fills body `i`'s neighbour list from the anchors in the 3 × 3 cells
-    /// about its own; with `both`, also adds `i` to each neighbour's list.
+    /// about its own; with `both`, also adds `i` to each neighbour's list
+    /// (and links the two entries in `backs`; without, the caller does).
     fn collect_neighbours(&mut self, i: usize, both: bool) {
         let mx = self.m[0];
         let ci = self.bodies[i].cell as usize;
@@ -594,9 +607,12 @@ impl Simulation {
                     let (d0, d1) = (aj[0] + o0, aj[1] + o1);
                     let sum = ri + self.reach[j as usize];
                     if d0 * d0 + d1 * d1 < sum * sum {
-                        self.neighbours.push(i, j | code << INDEX_BITS);
+                        let at = self.neighbours.push(i, j | code << INDEX_BITS);
+                        self.backs.push(i, 0);
                         if both {
-                            self.neighbours.push(j as usize, i as u32 | (8 - code) << INDEX_BITS);
+                            let back = self.neighbours.push(j as usize, i as u32 | (8 - code) << INDEX_BITS);
+                            self.backs.push(j as usize, at);
+                            self.backs.set(i, at as usize, back);
                         }
                     }
                 }
@@ -612,9 +628,10 @@ impl Simulation {
         self.advance(i);
         for k in 0..self.neighbours.get(i).len() {
             let j = (self.neighbours.get(i)[k] & INDEX_MASK) as usize;
-            self.neighbours.remove_index(j, i as u32);
+            self.unlist(j, self.backs.get(i)[k]);
         }
         self.neighbours.clear(i);
+        self.backs.clear(i);
         let x = self.bodies[i].x;
         let w = self.frame.wrap(x);
         if w != x {
@@ -635,6 +652,32 @@ impl Simulation {
         self.anchors[i] = w;
         self.reach[i] = self.bodies[i].s * (self.radius() + self.skin);
         self.collect_neighbours(i, true);
+    }
+
+    /// Removes entry `at` from body `j`'s neighbour list, moving the last
+    /// entry into its place (and its partner's back link with it).
+    fn unlist(&mut self, j: usize, at: u32) {
+        let moved = self.neighbours.swap_remove(j, at);
+        let back = self.backs.swap_remove(j, at);
+        if let (Some(m), Some(b)) = (moved, back) {
+            self.backs.set((m & INDEX_MASK) as usize, b as usize, at);
+        }
+    }
+
+    /// Swaps entries 0 and `k` of body `i`'s neighbour list (and their
+    /// back links).
+    fn move_to_front(&mut self, i: usize, k: usize) {
+        // The two grids grow in step, so they share their layout.
+        let cap = self.neighbours.cap;
+        debug_assert!(self.backs.cap == cap && k < self.neighbours.get(i).len());
+        let (entries, backs) = (&mut self.neighbours.items, &mut self.backs.items);
+        let (p0, pk) = (i * cap, i * cap + k);
+        entries.swap(p0, pk);
+        backs.swap(p0, pk);
+        let (e0, ek) = (entries[p0], entries[pk]);
+        let (b0, bk) = (backs[p0], backs[pk]);
+        backs[(e0 & INDEX_MASK) as usize * cap + b0 as usize] = 0;
+        backs[(ek & INDEX_MASK) as usize * cap + bk as usize] = k as u32;
     }
 
     /// Moves every body and the time origin to now.
@@ -661,15 +704,36 @@ impl Simulation {
         self.cal.set(i, e);
     }
 
+    /// Predicts body `i`'s next event just after a collision with the
+    /// neighbour in entry `at` of its list, leaving that pair out: it now
+    /// separates faster than the disks grow (normal speed `2σ' − v_n > σ'`,
+    /// or it was left alone at `v_n ≥ σ'`), so it cannot touch again before
+    /// one of them changes course. The entry is moved to the front of the
+    /// list, which is then scanned from its second entry.
+    fn predict_apart(&mut self, i: usize, at: usize) {
+        self.move_to_front(i, at);
+        let e = self.next_event_from(i, 1);
+        self.cal.set(i, e);
+    }
+
     /// Body `i`'s next event (bringing its stored centre to now).
     fn next_event(&mut self, i: usize) -> Event {
-        if self.equal_sizes { self.next_event_sized::<true>(i) } else { self.next_event_sized::<false>(i) }
+        self.next_event_from(i, 0)
+    }
+
+    /// Body `i`'s next event over its neighbours from entry `from` on.
+    fn next_event_from(&mut self, i: usize, from: usize) -> Event {
+        if self.equal_sizes {
+            self.next_event_sized::<true>(i, from)
+        } else {
+            self.next_event_sized::<false>(i, from)
+        }
     }
 
     /// [`Simulation::next_event`], with `EQUAL` if every size factor is 1
     /// (the contact distance is then the same for every pair, and its
     /// terms are computed once).
-    fn next_event_sized<const EQUAL: bool>(&mut self, i: usize) -> Event {
+    fn next_event_sized<const EQUAL: bool>(&mut self, i: usize, from: usize) -> Event {
         let now = self.now;
         let bi = {
             let b = &mut self.bodies[i];
@@ -689,7 +753,9 @@ impl Simulation {
         // and entry, kept by selects rather than branches: which neighbour
         // comes first is not predictable.
         let mut best_tag = 0u64;
-        for &entry in self.neighbours.get(i) {
+        let mut best_at = 0;
+        let list = self.neighbours.get(i).get(from..).unwrap_or_default();
+        for (at, &entry) in list.iter().enumerate() {
             let j = (entry & INDEX_MASK) as usize;
             let sh = &self.shifts[(entry >> INDEX_BITS) as usize];
             let bj = &self.bodies[j];
@@ -709,6 +775,7 @@ impl Simulation {
             let t = f64::from_bits((now + u).to_bits() | never);
             let tag = (bj.ver as u64) << 32 | entry as u64;
             best_tag = if t < best_t { tag } else { best_tag };
+            best_at = if t < best_t { at } else { best_at };
             best_t = if t < best_t { t } else { best_t };
         }
         let mut best_other = best_tag as u32;
@@ -760,7 +827,7 @@ impl Simulation {
             }
         }
 
-        Event { t: best_t, other: best_other, ver: best_ver, kind: best_kind }
+        Event { t: best_t, other: best_other, ver: best_ver, at: (from + best_at) as u32, kind: best_kind }
     }
 
     fn advance(&mut self, i: usize) {
@@ -834,8 +901,19 @@ impl Simulation {
                     }
                     self.collide_pair(i, j, e.other >> INDEX_BITS);
                     self.collisions += 1;
-                    self.predict(i);
-                    self.predict(j);
+                    // The partner's entry is where it was at the prediction
+                    // unless an escape has rearranged the list since.
+                    let list = self.neighbours.get(i);
+                    let at = if list.get(e.at as usize) == Some(&e.other) {
+                        e.at as usize
+                    } else {
+                        let at = list.iter().position(|&x| x == e.other);
+                        debug_assert!(at.is_some(), "a colliding pair are neighbours");
+                        at.unwrap_or(0)
+                    };
+                    let back = self.backs.items[i * self.backs.cap + at] as usize;
+                    self.predict_apart(i, at);
+                    self.predict_apart(j, back);
                 }
                 K_WALL => {
                     let w = self.walls[e.other as usize].normal;
@@ -1100,19 +1178,15 @@ impl Grid {
         self.len[c] = 0;
     }
 
-    /// Removes from list `c` the entry whose index bits are `i` (moving the
-    /// last entry into its place), if there is one.
-    fn remove_index(&mut self, c: usize, i: u32) {
-        let base = c * self.cap;
-        let len = self.len[c] as usize;
-        if let Some(k) = self.items[base..base + len].iter().position(|&e| e & INDEX_MASK == i) {
-            self.items[base + k] = self.items[base + len - 1];
-            self.len[c] -= 1;
-        }
+    /// Overwrites entry `k` of list `c`.
+    #[inline]
+    fn set(&mut self, c: usize, k: usize, x: u32) {
+        debug_assert!(k < self.len[c] as usize);
+        self.items[c * self.cap + k] = x;
     }
 
-    /// Removes the body in `slot` of cell `c` by moving the last one there;
-    /// returns the moved body, if any.
+    /// Removes the entry in `slot` of list `c` by moving the last one there;
+    /// returns the moved entry, if any.
     fn swap_remove(&mut self, c: usize, slot: u32) -> Option<u32> {
         let last = self.len[c] - 1;
         self.len[c] = last;
@@ -1263,6 +1337,11 @@ mod tests {
             }
             expected.sort_unstable();
             assert_eq!(listed, expected, "neighbours of {i}");
+            for (k, &e) in sim.neighbours.get(i).iter().enumerate() {
+                let (j, back) = ((e & INDEX_MASK) as usize, sim.backs.get(i)[k] as usize);
+                assert_eq!(sim.neighbours.get(j)[back] & INDEX_MASK, i as u32, "back link {i} -> {j}");
+                assert_eq!(sim.backs.get(j)[back] as usize, k, "back link {j} -> {i}");
+            }
         }
     }
 
