@@ -17,6 +17,7 @@
 //! grid of anchor cells. Non-neighbours cannot touch while both stay
 //! inside their reach disks.
 
+use std::array::from_fn;
 use std::f64::consts::PI;
 
 use rand::Rng;
@@ -139,6 +140,13 @@ fn contact_time(a: f64, b: f64, c: f64, sig: f64, sigp: f64) -> f64 {
         // A collision at once is at u = 0, reported as the smallest u > 0.
         return pair_time(a, b, c).map_or(f64::NAN, |u| u.max(f64::MIN_POSITIVE));
     }
+    approach_time(a, b, c)
+}
+
+/// [`contact_time`] for bodies that do not overlap (`c > 0`), without a
+/// branch.
+#[inline]
+fn approach_time(a: f64, b: f64, c: f64) -> f64 {
     // With p = √disc + |b|: approaching (b < 0), the first root c / p;
     // receding, the growth catches up at p / (−a) if a < 0, and the
     // quotient is ≤ 0 or NaN if a ≥ 0 (never); a negative discriminant
@@ -745,41 +753,58 @@ impl Simulation {
         };
         let r_now = self.r0 + self.g * now;
         let g = self.g;
-        let mut best_t = f64::INFINITY;
         let mut best_kind = K_PAIR;
 
         // The earliest contact time over the neighbours (a NaN for never,
-        // which is never earlier), with the partner's trajectory counter
-        // and entry, kept by selects rather than branches: which neighbour
-        // comes first is not predictable.
-        let mut best_tag = 0u64;
-        let mut best_at = 0;
+        // which is never earlier) and its place in the list, kept by selects
+        // rather than branches: which neighbour comes first is not
+        // predictable. Two neighbours are tested at a time, one in each
+        // lane of the vector unit (an odd list repeats its last entry in
+        // the second lane), each lane keeping its own earliest; the place
+        // is kept as a float so that its select stays in the vector unit.
+        let mut lane_t = [f64::INFINITY; 2];
+        let mut lane_at = [0.0f64; 2];
         let list = self.neighbours.get(i).get(from..).unwrap_or_default();
-        for (at, &entry) in list.iter().enumerate() {
-            let j = (entry & INDEX_MASK) as usize;
-            let sh = &self.shifts[(entry >> INDEX_BITS) as usize];
-            let bj = &self.bodies[j];
-            let dtj = now - bj.t;
-            let w0 = bj.v[0] - bi.v[0];
-            let w1 = bj.v[1] - bi.v[1];
-            let d0 = bj.x[0] + bj.v[0] * dtj + (sh[0] - bi.x[0]);
-            let d1 = bj.x[1] + bj.v[1] * dtj + (sh[1] - bi.x[1]);
-            let ss = if EQUAL { 2.0 } else { bi.s + bj.s };
-            let sig = ss * r_now;
-            let sigp = ss * g;
-            let b = d0 * w0 + d1 * w1 - sig * sigp;
-            let a = w0 * w0 + w1 * w1 - sigp * sigp;
-            let c = d0 * d0 + d1 * d1 - sig * sig;
-            let u = contact_time(a, b, c, sig, sigp);
-            let never = ((u > 0.0) as u64).wrapping_sub(1);
-            let t = f64::from_bits((now + u).to_bits() | never);
-            let tag = (bj.ver as u64) << 32 | entry as u64;
-            best_tag = if t < best_t { tag } else { best_tag };
-            best_at = if t < best_t { at } else { best_at };
-            best_t = if t < best_t { t } else { best_t };
+        let len = list.len();
+        let mut k = 0;
+        while k < len {
+            let at = [k, (k + 1).min(len - 1)];
+            let at_f = at.map(|k| k as f64);
+            let entry = at.map(|k| list[k]);
+            let bj = entry.map(|e| &self.bodies[(e & INDEX_MASK) as usize]);
+            let sh = entry.map(|e| &self.shifts[(e >> INDEX_BITS) as usize]);
+            let dtj: [f64; 2] = from_fn(|l| now - bj[l].t);
+            let w0: [f64; 2] = from_fn(|l| bj[l].v[0] - bi.v[0]);
+            let w1: [f64; 2] = from_fn(|l| bj[l].v[1] - bi.v[1]);
+            let d0: [f64; 2] = from_fn(|l| bj[l].x[0] + bj[l].v[0] * dtj[l] + (sh[l][0] - bi.x[0]));
+            let d1: [f64; 2] = from_fn(|l| bj[l].x[1] + bj[l].v[1] * dtj[l] + (sh[l][1] - bi.x[1]));
+            let ss: [f64; 2] = from_fn(|l| if EQUAL { 2.0 } else { bi.s + bj[l].s });
+            let sig: [f64; 2] = from_fn(|l| ss[l] * r_now);
+            let sigp: [f64; 2] = from_fn(|l| ss[l] * g);
+            let b: [f64; 2] = from_fn(|l| d0[l] * w0[l] + d1[l] * w1[l] - sig[l] * sigp[l]);
+            let a: [f64; 2] = from_fn(|l| w0[l] * w0[l] + w1[l] * w1[l] - sigp[l] * sigp[l]);
+            let c: [f64; 2] = from_fn(|l| d0[l] * d0[l] + d1[l] * d1[l] - sig[l] * sig[l]);
+            let mut u: [f64; 2] = from_fn(|l| approach_time(a[l], b[l], c[l]));
+            // A lane overlapping by round-off takes the careful path (rare:
+            // the pair that has just collided is left out).
+            if (c[0] <= 0.0) | (c[1] <= 0.0) {
+                u = from_fn(|l| contact_time(a[l], b[l], c[l], sig[l], sigp[l]));
+            }
+            let t: [f64; 2] = from_fn(|l| {
+                let never = ((u[l] > 0.0) as u64).wrapping_sub(1);
+                f64::from_bits((now + u[l]).to_bits() | never)
+            });
+            lane_at = from_fn(|l| if t[l] < lane_t[l] { at_f[l] } else { lane_at[l] });
+            lane_t = from_fn(|l| if t[l] < lane_t[l] { t[l] } else { lane_t[l] });
+            k += 2;
         }
-        let mut best_other = best_tag as u32;
-        let best_ver = (best_tag >> 32) as u32;
+        let l = (lane_t[1] < lane_t[0]) as usize;
+        let (mut best_t, best_at) = (lane_t[l], lane_at[l] as usize);
+        // The winner's entry, and its trajectory counter now (at the
+        // prediction).
+        let best_entry = list.get(best_at).copied().unwrap_or(0);
+        let mut best_other = best_entry;
+        let best_ver = self.bodies.get((best_entry & INDEX_MASK) as usize).map_or(0, |b| b.ver);
 
         // Flat walls: gap h = n·x − offset − sR closes at rate g s − n·v.
         let r_i = bi.s * r_now;
