@@ -12,7 +12,7 @@
 //! whenever the calendar is refilled (`arrange`).
 
 /// Mean number of events per bucket the width is chosen for.
-const EVENTS_PER_BUCKET: f64 = 2.0;
+const EVENTS_PER_BUCKET: f64 = 4.0;
 
 /// Buckets in the ring per body.
 const RING_PER_BODY: f64 = 4.0;
