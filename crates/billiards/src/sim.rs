@@ -123,9 +123,7 @@ fn pair_time(a: f64, b: f64, c: f64) -> Option<f64> {
 /// distance `sig` and its growth rate `sigp`.
 ///
 /// Apart from bodies that overlap by round-off (`c ≤ 0`), the cases of
-/// `pair_time` are merged into one quotient without a branch: whether a
-/// pair approaches is as good as random, and a mispredicted branch costs
-/// more than the square root and the division done for every pair. The
+/// `pair_time` are merged into one quotient ([`approach_time`]). The
 /// quotient is the one `pair_time` computes, bit for bit.
 #[inline]
 fn contact_time(a: f64, b: f64, c: f64, sig: f64, sigp: f64) -> f64 {
@@ -143,19 +141,20 @@ fn contact_time(a: f64, b: f64, c: f64, sig: f64, sigp: f64) -> f64 {
     approach_time(a, b, c)
 }
 
-/// [`contact_time`] for bodies that do not overlap (`c > 0`), without a
-/// branch.
+/// [`contact_time`] for bodies that do not overlap (`c > 0`).
+///
+/// Whether a pair approaches is as good as random, so the neighbour loop
+/// computes both cases for two pairs at a time, and picks each pair's by a
+/// select of the vector unit, which never becomes a branch.
 #[inline]
 fn approach_time(a: f64, b: f64, c: f64) -> f64 {
     // With p = √disc + |b|: approaching (b < 0), the first root c / p;
     // receding, the growth catches up at p / (−a) if a < 0, and the
     // quotient is ≤ 0 or NaN if a ≥ 0 (never); a negative discriminant
-    // (never) makes p a NaN. The two quotients are blended by weights 1
-    // and 0, exactly (every term is finite), which the compiler cannot turn
-    // back into a branch.
+    // (never) makes p a NaN.
     let p = (b * b - a * c).sqrt() + b.abs();
-    let s = (b < 0.0) as u8 as f64;
-    (s * c + (1.0 - s) * p) / (s * p - (1.0 - s) * a)
+    let (num, den) = if b < 0.0 { (c, p) } else { (p, -a) };
+    num / den
 }
 
 /// First time `u ≥ 0` at which a point at `p` moving with velocity `v`
