@@ -38,7 +38,7 @@ pub use moves::{MoveSizes, StrainStep};
 pub use packing::{Blocker, Neighbourhood, Packing, SEARCH_TOLERANCE, wrap_unit};
 pub use polish::{Polish, Polished, polish};
 pub use search::{
-    Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, Silent, Stage, search,
+    Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, SeedSearch, Silent, Stage, search,
     search_from_random,
 };
 pub use start::{StartKind, inverted_copies, random_start, random_start_with};

@@ -210,8 +210,7 @@ pub fn search<R: Rng>(
     rng: &mut R,
     observer: &mut impl Observer,
 ) -> Outcome {
-    let state = Search::new(shape, start);
-    finish(state, schedule, rng, observer)
+    SeedSearch::from_start(shape, start, schedule).run(rng, observer)
 }
 
 /// Runs `schedule.quenches` quick compressions of `n` particles from random
@@ -225,67 +224,252 @@ pub fn search_from_random<R: Rng>(
     rng: &mut R,
     observer: &mut impl Observer,
 ) -> Outcome {
-    let quench = Stage { reexpansion: 0.0, ..schedule.main.clone() };
-    let paired_quench = Stage { paired_rotations: true, ..quench.clone() };
-    let polish = schedule.polish.as_ref();
-    // The seed's running totals: cycles and trial moves.
-    let mut totals = (0, 0);
-    let mut best: Option<Search<'_>> = None;
-    for q in 0..schedule.quenches.max(1) {
-        let kind = schedule.starts.for_start(q);
+    SeedSearch::from_random(shape, n, start_density, schedule).run(rng, observer)
+}
+
+/// One seed's search ([`search`] or [`search_from_random`]) that can be
+/// advanced a few cycles at a time, so that a few threads can take turns on
+/// many seeds. However the run is cut, it makes the same moves with the same
+/// random numbers, as long as each call gets the seed's own stream.
+pub struct SeedSearch<'a> {
+    shape: &'a Shape,
+    schedule: &'a Schedule,
+    /// The quench stage and its paired-rotation variant.
+    quench: Stage,
+    paired_quench: Stage,
+    /// Particles and density of the random starts.
+    n: usize,
+    start_density: f64,
+    step: Step<'a>,
+}
+
+/// Where a [`SeedSearch`] is.
+enum Step<'a> {
+    /// Quenches still to start, from `q` (the first call starts it).
+    NextQuench { q: usize, totals: (usize, u64), best: Option<Box<Search<'a>>> },
+    /// Quench `q`; `single` for the one-particle quench that an
+    /// inverted-lattice start is copied from.
+    Quench { q: usize, single: bool, state: Box<Search<'a>>, run: StageRun, best: Option<Box<Search<'a>>> },
+    /// The main stage, or fine-tuning.
+    Stage { fine: bool, state: Box<Search<'a>>, run: StageRun },
+    /// Finished.
+    Done(Outcome),
+    /// Only while a step is being replaced.
+    Moving,
+}
+
+/// Whether quenches from starts of this kind rotate particles in pairs.
+fn rotates_in_pairs(kind: StartKind) -> bool {
+    matches!(kind, StartKind::InvertedPairs | StartKind::InvertedLattice)
+}
+
+/// How a stage cycle ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum StageStatus {
+    Going,
+    Ended,
+    Stopped,
+}
+
+impl<'a> SeedSearch<'a> {
+    /// [`search`]'s schedule from `start`.
+    pub fn from_start(shape: &'a Shape, start: Packing, schedule: &'a Schedule) -> SeedSearch<'a> {
+        let state = Box::new(Search::new(shape, start));
+        let run = StageRun::new(&schedule.main, &state);
+        let n = state.packing.len();
+        SeedSearch::with_step(shape, schedule, n, 0.0, Step::Stage { fine: false, state, run })
+    }
+
+    /// [`search_from_random`]'s schedule for `n` particles.
+    pub fn from_random(
+        shape: &'a Shape,
+        n: usize,
+        start_density: f64,
+        schedule: &'a Schedule,
+    ) -> SeedSearch<'a> {
+        let step = Step::NextQuench { q: 0, totals: (0, 0), best: None };
+        SeedSearch::with_step(shape, schedule, n, start_density, step)
+    }
+
+    fn with_step(
+        shape: &'a Shape,
+        schedule: &'a Schedule,
+        n: usize,
+        start_density: f64,
+        step: Step<'a>,
+    ) -> Self {
+        let quench = Stage { reexpansion: 0.0, ..schedule.main.clone() };
+        let paired_quench = Stage { paired_rotations: true, ..quench.clone() };
+        SeedSearch { shape, schedule, quench, paired_quench, n, start_density, step }
+    }
+
+    /// Runs to the end.
+    pub fn run<R: Rng>(mut self, rng: &mut R, observer: &mut impl Observer) -> Outcome {
+        loop {
+            if let Some(out) = self.advance(rng, observer, || true) {
+                return out;
+            }
+        }
+    }
+
+    /// Runs cycles while `go_on()` says so after each one (polishing runs
+    /// whole); returns the outcome once the schedule is done.
+    pub fn advance<R: Rng>(
+        &mut self,
+        rng: &mut R,
+        observer: &mut impl Observer,
+        mut go_on: impl FnMut() -> bool,
+    ) -> Option<Outcome> {
+        let polish = self.schedule.polish.as_ref();
+        loop {
+            match std::mem::replace(&mut self.step, Step::Moving) {
+                Step::NextQuench { q, totals, best } => self.start_quench(q, totals, best, rng),
+                Step::Quench { q, single, mut state, mut run, best } => {
+                    let paired = !single && rotates_in_pairs(self.schedule.starts.for_start(q));
+                    let stage = if paired { &self.paired_quench } else { &self.quench };
+                    let status = state.stage_cycle(&mut run, stage, Phase::Quench, polish, rng, observer);
+                    self.step = match status {
+                        StageStatus::Going => Step::Quench { q, single, state, run, best },
+                        _ => self.end_quench(q, single, state, best, status == StageStatus::Stopped, rng),
+                    };
+                    if status == StageStatus::Going && !go_on() {
+                        return None;
+                    }
+                }
+                Step::Stage { fine, mut state, mut run } => {
+                    let (stage, phase) = match (&self.schedule.fine_tune, fine) {
+                        (Some(ft), true) => (&ft.stage, Phase::FineTune),
+                        _ => (&self.schedule.main, Phase::Main),
+                    };
+                    let status = state.stage_cycle(&mut run, stage, phase, polish, rng, observer);
+                    self.step = match status {
+                        StageStatus::Going => Step::Stage { fine, state, run },
+                        _ => self.end_stage(fine, state, status == StageStatus::Stopped, observer),
+                    };
+                    if status == StageStatus::Going && !go_on() {
+                        return None;
+                    }
+                }
+                Step::Done(out) => return Some(out),
+                Step::Moving => unreachable!("a step is always put back"),
+            }
+        }
+    }
+
+    /// Starts quench `q`, or the main stage once the quenches are done.
+    fn start_quench<R: Rng>(
+        &mut self,
+        q: usize,
+        totals: (usize, u64),
+        best: Option<Box<Search<'a>>>,
+        rng: &mut R,
+    ) {
+        let (shape, n) = (self.shape, self.n);
+        if q >= self.schedule.quenches.max(1) {
+            let b = best.expect("one quench ran");
+            let state = Box::new(Search::continuing(shape, b.best, totals, Some(b.best_phi_all)));
+            let run = StageRun::new(&self.schedule.main, &state);
+            self.step = Step::Stage { fine: false, state, run };
+            return;
+        }
+        let kind = self.schedule.starts.for_start(q);
         let best_phi_all = best.as_ref().map(|b| b.best_phi_all);
-        let start = if kind == StartKind::InvertedLattice && n >= 2 {
+        let single = kind == StartKind::InvertedLattice && n >= 2;
+        let start = if single {
             // The one-particle quench that the copies are made of.
-            let single = random_start_with(shape, 1, start_density, StartKind::Random, rng);
-            let mut single = Search::continuing(shape, single, totals, best_phi_all);
-            let stopped = single.run_stage(&quench, Phase::Quench, polish, rng, observer);
-            totals = (single.cycles, single.trial_moves);
+            random_start_with(shape, 1, self.start_density, StartKind::Random, rng)
+        } else {
+            random_start_with(shape, n, self.start_density, kind, rng)
+        };
+        let state = Box::new(Search::continuing(shape, start, totals, best_phi_all));
+        let stage = if !single && rotates_in_pairs(kind) { &self.paired_quench } else { &self.quench };
+        let run = StageRun::new(stage, &state);
+        self.step = Step::Quench { q, single, state, run, best };
+    }
+
+    /// What follows quench `q`.
+    fn end_quench<R: Rng>(
+        &self,
+        q: usize,
+        single: bool,
+        state: Box<Search<'a>>,
+        mut best: Option<Box<Search<'a>>>,
+        stopped: bool,
+        rng: &mut R,
+    ) -> Step<'a> {
+        let (shape, n) = (self.shape, self.n);
+        let totals = (state.cycles, state.trial_moves);
+        if single {
             if stopped {
                 let b = best.unwrap_or_else(|| {
-                    Search::new(shape, random_start_with(shape, n, start_density, StartKind::Random, rng))
+                    let start = random_start_with(shape, n, self.start_density, StartKind::Random, rng);
+                    Box::new(Search::new(shape, start))
                 });
-                return b.stopped_outcome(totals);
+                return Step::Done(b.stopped_outcome(totals));
             }
-            inverted_copies(shape, &single.best, n, (q / 2) % 2)
-        } else {
-            random_start_with(shape, n, start_density, kind, rng)
-        };
-        let paired = matches!(kind, StartKind::InvertedPairs | StartKind::InvertedLattice);
-        let stage = if paired { &paired_quench } else { &quench };
-        let mut state = Search::continuing(shape, start, totals, best_phi_all);
-        let stopped = state.run_stage(stage, Phase::Quench, polish, rng, observer);
-        totals = (state.cycles, state.trial_moves);
+            let best_phi_all = best.as_ref().map(|b| b.best_phi_all);
+            let start = inverted_copies(shape, &state.best, n, (q / 2) % 2);
+            let state = Box::new(Search::continuing(shape, start, totals, best_phi_all));
+            let run = StageRun::new(&self.paired_quench, &state);
+            return Step::Quench { q, single: false, state, run, best };
+        }
         if best.as_ref().is_none_or(|b| state.best_phi > b.best_phi) {
             best = Some(state);
         }
         if stopped {
-            return best.expect("one quench ran").stopped_outcome(totals);
+            return Step::Done(best.expect("one quench ran").stopped_outcome(totals));
         }
+        Step::NextQuench { q: q + 1, totals, best }
     }
-    let b = best.expect("one quench ran");
-    let state = Search::continuing(shape, b.best, totals, Some(b.best_phi_all));
-    finish(state, schedule, rng, observer)
+
+    /// What follows the main stage (`fine` false) or fine-tuning: for convex
+    /// shapes fine-tuning, then polishing.
+    fn end_stage(
+        &self,
+        fine: bool,
+        mut state: Box<Search<'a>>,
+        mut stopped: bool,
+        observer: &mut impl Observer,
+    ) -> Step<'a> {
+        if !fine
+            && !stopped
+            && let Some(ft) = self.schedule.fine_tune.as_ref().filter(|_| self.shape.is_convex())
+        {
+            let mut from = state.best.clone();
+            from.lattice *= 1.0 + ft.expansion;
+            state.restart_from(from);
+            let run = StageRun::new(&ft.stage, &state);
+            return Step::Stage { fine: true, state, run };
+        }
+        if let Some(p) = self.schedule.polish.as_ref().filter(|_| !stopped) {
+            stopped = state.polish_best(p, observer);
+        }
+        Step::Done(state.outcome(stopped))
+    }
 }
 
-/// The main stage and fine-tuning from the state's packing.
-fn finish<R: Rng>(
-    mut state: Search<'_>,
-    schedule: &Schedule,
-    rng: &mut R,
-    observer: &mut impl Observer,
-) -> Outcome {
-    let shape = state.shape;
-    let mut stopped = state.run_stage(&schedule.main, Phase::Main, schedule.polish.as_ref(), rng, observer);
-    if let Some(ft) = schedule.fine_tune.as_ref().filter(|_| !stopped && shape.is_convex()) {
-        let mut from = state.best.clone();
-        from.lattice *= 1.0 + ft.expansion;
-        state.restart_from(from);
-        stopped = state.run_stage(&ft.stage, Phase::FineTune, schedule.polish.as_ref(), rng, observer);
+/// The running state of one stage (see [`Search::stage_cycle`]).
+struct StageRun {
+    sizes: MoveSizes,
+    strain: StrainStep,
+    history: Vec<f64>,
+    start_best: f64,
+    expansion: f64,
+    /// The next cycle's number, from 1.
+    cycle: usize,
+}
+
+impl StageRun {
+    fn new(stage: &Stage, state: &Search<'_>) -> StageRun {
+        StageRun {
+            sizes: MoveSizes::new(stage.translation * state.radius, stage.rotation, state.radius),
+            strain: stage.strain.clone(),
+            history: Vec::with_capacity(stage.max_cycles.min(1 << 16)),
+            start_best: state.best_phi,
+            expansion: stage.reexpansion,
+            cycle: 1,
+        }
     }
-    if let Some(p) = schedule.polish.as_ref().filter(|_| !stopped) {
-        stopped = state.polish_best(p, observer);
-    }
-    state.outcome(stopped)
 }
 
 struct Search<'a> {
@@ -402,66 +586,66 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// Runs one stage; returns whether the observer asked to stop. With
-    /// `polish`, the best packing is polished whenever the stage stalls
-    /// (before a re-expansion or the end), so that later search starts from
-    /// the jammed optimum of its basin.
-    fn run_stage<R: Rng>(
+    /// Runs the next cycle of a stage; says whether the stage goes on, has
+    /// ended (its last cycle, or a stall it does not re-expand from) or the
+    /// observer stopped it. With `polish`, the best packing is polished
+    /// whenever the stage stalls (before a re-expansion or the end), so that
+    /// later search starts from the jammed optimum of its basin.
+    fn stage_cycle<R: Rng>(
         &mut self,
+        run: &mut StageRun,
         stage: &Stage,
         phase: Phase,
         polish: Option<&Polish>,
         rng: &mut R,
         observer: &mut impl Observer,
-    ) -> bool {
-        let mut sizes = MoveSizes::new(stage.translation * self.radius, stage.rotation, self.radius);
-        let mut strain = stage.strain.clone();
-        let mut history: Vec<f64> = Vec::with_capacity(stage.max_cycles.min(1 << 16));
-        let start_best = self.best_phi;
-        let mut expansion = stage.reexpansion;
-        for cycle in 1..=stage.max_cycles {
-            self.movements(stage, &mut sizes, rng);
-            self.strain(&mut strain, rng);
-            self.cycles += 1;
-            let phi = self.packing.density(self.area);
-            if phi > self.best_phi {
-                self.best_phi = phi;
-                self.best.clone_from(&self.packing);
-            }
-            self.best_phi_all = self.best_phi_all.max(self.best_phi);
-            let progress = Progress {
-                phase,
-                cycle,
-                max_cycles: stage.max_cycles,
-                phi,
-                best_phi: self.best_phi_all,
-                trial_moves: self.trial_moves,
-            };
-            if observer.cycle(&progress) == Control::Stop {
-                return true;
-            }
-            history.push(self.best_phi.max(start_best));
-            let w = stage.convergence_window;
-            if w > 0 && history.len() > w {
-                let then = history[history.len() - 1 - w];
-                if self.best_phi - then <= stage.convergence_tol * self.best_phi {
-                    if let Some(p) = polish
-                        && self.polish_best(p, observer)
-                    {
-                        return true;
-                    }
-                    if expansion < stage.min_reexpansion || expansion <= 0.0 {
-                        break;
-                    }
-                    self.reexpand(expansion);
-                    expansion *= stage.reexpand_ratio;
-                    sizes = MoveSizes::new(stage.translation * self.radius, stage.rotation, self.radius);
-                    strain = stage.strain.clone();
-                    history.clear();
+    ) -> StageStatus {
+        if run.cycle > stage.max_cycles {
+            return StageStatus::Ended;
+        }
+        let cycle = run.cycle;
+        run.cycle += 1;
+        self.movements(stage, &mut run.sizes, rng);
+        self.strain(&mut run.strain, rng);
+        self.cycles += 1;
+        let phi = self.packing.density(self.area);
+        if phi > self.best_phi {
+            self.best_phi = phi;
+            self.best.clone_from(&self.packing);
+        }
+        self.best_phi_all = self.best_phi_all.max(self.best_phi);
+        let progress = Progress {
+            phase,
+            cycle,
+            max_cycles: stage.max_cycles,
+            phi,
+            best_phi: self.best_phi_all,
+            trial_moves: self.trial_moves,
+        };
+        if observer.cycle(&progress) == Control::Stop {
+            return StageStatus::Stopped;
+        }
+        run.history.push(self.best_phi.max(run.start_best));
+        let w = stage.convergence_window;
+        if w > 0 && run.history.len() > w {
+            let then = run.history[run.history.len() - 1 - w];
+            if self.best_phi - then <= stage.convergence_tol * self.best_phi {
+                if let Some(p) = polish
+                    && self.polish_best(p, observer)
+                {
+                    return StageStatus::Stopped;
                 }
+                if run.expansion < stage.min_reexpansion || run.expansion <= 0.0 {
+                    return StageStatus::Ended;
+                }
+                self.reexpand(run.expansion);
+                run.expansion *= stage.reexpand_ratio;
+                run.sizes = MoveSizes::new(stage.translation * self.radius, stage.rotation, self.radius);
+                run.strain = stage.strain.clone();
+                run.history.clear();
             }
         }
-        false
+        StageStatus::Going
     }
 
     /// Restarts from the best packing with the cell expanded by `expansion`
@@ -581,5 +765,53 @@ impl<'a> Search<'a> {
             max *= strain.shrink;
         }
         strain.record_failure();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use densest_shapes::families;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// A seed advanced a cycle at a time, with other seeds' slices between
+    /// its own, ends exactly where the same seed run whole ends.
+    #[test]
+    fn a_run_cut_into_slices_is_the_run_whole() {
+        let shape = families::curved_triangle(-0.5).unwrap();
+        let stage = Stage { max_cycles: 120, convergence_window: 40, ..Stage::default() };
+        let schedule = Schedule {
+            quenches: 3,
+            starts: StartKind::InvertedLattice,
+            main: stage.clone(),
+            fine_tune: None,
+            polish: None,
+        };
+        let whole: Vec<Outcome> = (1..=2)
+            .map(|seed| {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                search_from_random(&shape, 2, 0.3, &schedule, &mut rng, &mut Silent)
+            })
+            .collect();
+        let mut seeds: Vec<_> = (1..=2)
+            .map(|seed| {
+                (SeedSearch::from_random(&shape, 2, 0.3, &schedule), ChaCha8Rng::seed_from_u64(seed), None)
+            })
+            .collect();
+        while seeds.iter().any(|s| s.2.is_none()) {
+            for (search, rng, out) in seeds.iter_mut().filter(|s| s.2.is_none()) {
+                let mut budget = 1;
+                *out = search.advance(rng, &mut Silent, || {
+                    budget -= 1;
+                    budget >= 0
+                });
+            }
+        }
+        for (w, (_, _, cut)) in whole.iter().zip(seeds) {
+            let cut = cut.unwrap();
+            assert_eq!((w.phi, w.cycles, w.trial_moves), (cut.phi, cut.cycles, cut.trial_moves));
+            assert_eq!(w.best, cut.best);
+        }
     }
 }
