@@ -1,7 +1,8 @@
 //! `densest run FILE [--basis N] [--seeds S] [--set key=value] [--out DIR] [--json]`.
 //!
-//! Seeds run in parallel (rayon), each with its own random stream derived
-//! from its number, so results do not depend on the thread count. Ctrl-C
+//! Seeds run in parallel on rayon's threads, taking turns in short slices,
+//! each with its own random stream derived from its number, so results do
+//! not depend on the thread count or on how the runs were cut. Ctrl-C
 //! stops every seed and still writes the best packing so far, marked as
 //! interrupted.
 
@@ -12,11 +13,11 @@ use crate::run_file::{RunPlan, is_shape_file, load_run, plan_for_shape};
 use crate::shape_file::parse_sets;
 use anyhow::{Result, bail};
 use clap::Args;
-use densest_asc::{Control, Neighbourhood, Observer, Outcome, Packing, Progress, search, search_from_random};
+use densest_asc::{Control, Neighbourhood, Observer, Outcome, Packing, Progress, SeedSearch};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
+use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -63,10 +64,10 @@ pub struct SeedResult {
     pub seed: u64,
     /// The search outcome.
     pub outcome: Outcome,
-    /// Wall time of this seed.
+    /// Time this seed ran on a core.
     pub elapsed: Duration,
-    /// Seconds until the best density came within each of [`TIMED_GAPS`]
-    /// of the reference (`None`: never, or no reference).
+    /// Seconds on a core until the best density came within each of
+    /// [`TIMED_GAPS`] of the reference (`None`: never, or no reference).
     pub time_to_gap: [Option<f64>; 2],
 }
 
@@ -114,24 +115,42 @@ struct SeedObserver<'a> {
     best: &'a Mutex<f64>,
     started: Instant,
     shown: &'a AtomicBool,
-    /// Reference density and this seed's start, for the times to reach it.
+    /// Reference density, for the times to reach it.
     reference: Option<f64>,
-    seed_started: Instant,
+    /// Seconds on a core until the best density came within each gap.
     reached: [Option<f64>; 2],
+    /// Time on a core before the current slice, and the slice's start.
+    on_core: Duration,
+    slice_started: Instant,
+    /// Trial movements so far.
+    trial_moves: u64,
 }
 
 /// The gaps below the reference density whose first crossing is timed.
 pub const TIMED_GAPS: [f64; 2] = [1e-4, 1e-6];
+
+/// How long a seed runs before its thread turns to the seed that is furthest
+/// behind.
+const SLICE: Duration = Duration::from_millis(5);
+
+impl SeedObserver<'_> {
+    /// Time on a core so far.
+    fn on_core(&self) -> Duration {
+        self.on_core + self.slice_started.elapsed()
+    }
+}
 
 impl Observer for SeedObserver<'_> {
     fn cycle(&mut self, p: &Progress) -> Control {
         if INTERRUPTED.load(Ordering::Relaxed) {
             return Control::Stop;
         }
+        self.trial_moves = p.trial_moves;
         if let Some(r) = self.reference {
+            let on_core = self.on_core().as_secs_f64();
             for (slot, gap) in self.reached.iter_mut().zip(TIMED_GAPS) {
                 if slot.is_none() && r - p.best_phi < gap {
-                    *slot = Some(self.seed_started.elapsed().as_secs_f64());
+                    *slot = Some(on_core);
                 }
             }
         }
@@ -151,7 +170,18 @@ impl Observer for SeedObserver<'_> {
     }
 }
 
-/// Runs every seed of the plan in parallel.
+/// One seed between its slices.
+struct SeedTask<'a> {
+    search: SeedSearch<'a>,
+    rng: ChaCha8Rng,
+    observer: SeedObserver<'a>,
+}
+
+/// Runs every seed of the plan on rayon's threads. The seeds take turns: a
+/// thread runs a seed for a slice, then turns to the seed with the fewest
+/// trial movements, so seeds of unequal cost per movement finish together
+/// and a slower core simply does fewer slices. Each seed's result depends
+/// only on its own random stream, not on how its run was cut.
 pub fn run_seeds(
     plan: &RunPlan,
     start: Option<&Packing>,
@@ -162,35 +192,61 @@ pub fn run_seeds(
     let shown = AtomicBool::new(false);
     let started = Instant::now();
     let shape = &plan.shape.shape;
-    let mut results: Vec<SeedResult> = (1..=plan.seeds)
-        .into_par_iter()
+    let tasks: Vec<Mutex<Option<SeedTask<'_>>>> = (1..=plan.seeds)
         .map(|seed| {
-            let t0 = Instant::now();
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let mut obs = SeedObserver {
+            let search = match start {
+                Some(p) => SeedSearch::from_start(shape, p.clone(), &plan.schedule),
+                None => SeedSearch::from_random(shape, plan.basis, plan.start_density, &plan.schedule),
+            };
+            let observer = SeedObserver {
                 bar,
                 best: &best,
                 started,
                 shown: &shown,
                 reference,
-                seed_started: t0,
                 reached: [None; 2],
+                on_core: Duration::ZERO,
+                slice_started: started,
+                trial_moves: 0,
             };
-            let outcome = match start {
-                Some(p) => search(shape, p.clone(), &plan.schedule, &mut rng, &mut obs),
-                None => search_from_random(
-                    shape,
-                    plan.basis,
-                    plan.start_density,
-                    &plan.schedule,
-                    &mut rng,
-                    &mut obs,
-                ),
-            };
-            bar.inc(1);
-            SeedResult { seed, outcome, elapsed: t0.elapsed(), time_to_gap: obs.reached }
+            Mutex::new(Some(SeedTask { search, rng: ChaCha8Rng::seed_from_u64(seed), observer }))
         })
         .collect();
+    // Seeds waiting for a thread, by (trial movements, seed).
+    let waiting = Mutex::new((1..=plan.seeds).map(|seed| (0u64, seed)).collect::<BTreeSet<_>>());
+    let results = Mutex::new(Vec::new());
+    let worker = || {
+        loop {
+            // (The queue's lock must not be held while the seed runs.)
+            let next = waiting.lock().expect("seed queue").pop_first();
+            let Some((_, seed)) = next else { break };
+            let slot = &tasks[(seed - 1) as usize];
+            let mut task = slot.lock().expect("seed").take().expect("a waiting seed is in its slot");
+            let t0 = Instant::now();
+            task.observer.slice_started = t0;
+            let outcome = task.search.advance(&mut task.rng, &mut task.observer, || t0.elapsed() < SLICE);
+            task.observer.on_core += t0.elapsed();
+            task.observer.slice_started = Instant::now();
+            match outcome {
+                Some(outcome) => {
+                    bar.inc(1);
+                    let (elapsed, time_to_gap) = (task.observer.on_core, task.observer.reached);
+                    results.lock().expect("results").push(SeedResult { seed, outcome, elapsed, time_to_gap });
+                }
+                None => {
+                    let moves = task.observer.trial_moves;
+                    *slot.lock().expect("seed") = Some(task);
+                    waiting.lock().expect("seed queue").insert((moves, seed));
+                }
+            }
+        }
+    };
+    rayon::scope(|scope| {
+        for _ in 0..rayon::current_num_threads() {
+            scope.spawn(|_| worker());
+        }
+    });
+    let mut results = results.into_inner().expect("results");
     results.sort_by_key(|r| r.seed);
     results
 }
