@@ -259,6 +259,15 @@ pub(crate) struct Motion {
 }
 
 impl Motion {
+    /// A random motion for tests: offset uniform over the disk of radius
+    /// `reach`, angle uniform.
+    #[cfg(test)]
+    pub(crate) fn random_within(rng: &mut impl rand::Rng, reach: f64) -> Motion {
+        use std::f64::consts::TAU;
+        let (r, phi, theta) =
+            (reach * rng.random::<f64>().sqrt(), TAU * rng.random::<f64>(), TAU * rng.random::<f64>());
+        Motion { c: theta.cos(), s: theta.sin(), t: Vec2::new(r * phi.cos(), r * phi.sin()) }
+    }
     #[inline(always)]
     pub fn apply(&self, p: Vec2) -> Vec2 {
         Vec2::new(self.c * p.x - self.s * p.y + self.t.x, self.s * p.x + self.c * p.y + self.t.y)

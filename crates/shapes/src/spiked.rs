@@ -189,9 +189,8 @@ mod tests {
     use super::*;
     use crate::families::curved_triangle;
     use crate::overlap::{CONTACT_TOLERANCE, edge_pairs_overlap};
-    use rand::{Rng, SeedableRng};
+    use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-    use std::f64::consts::TAU;
 
     #[test]
     fn decides_as_the_edge_pair_search() {
@@ -203,12 +202,7 @@ mod tests {
             let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
             let mut overlapping = 0;
             for _ in 0..20_000 {
-                let (r, phi, theta) = (
-                    reach * rng.random::<f64>().sqrt(),
-                    TAU * rng.random::<f64>(),
-                    TAU * rng.random::<f64>(),
-                );
-                let m = Motion { c: theta.cos(), s: theta.sin(), t: Vec2::new(r * phi.cos(), r * phi.sin()) };
+                let m = Motion::random_within(&mut rng, reach);
                 let outcome = spiked_overlap(&a, &b, sa, sb, &m, tol);
                 assert_eq!(outcome, edge_pairs_overlap(&a, &b, &m, tol), "k={ka}, {kb}: {m:?}");
                 overlapping += outcome as usize;

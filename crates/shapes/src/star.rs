@@ -169,9 +169,8 @@ mod tests {
     use super::*;
     use crate::families::{curved_triangle, fat_cross};
     use crate::overlap::{CONTACT_TOLERANCE, edge_pairs_overlap};
-    use rand::{Rng, SeedableRng};
+    use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
-    use std::f64::consts::TAU;
 
     #[test]
     fn spiked_curved_triangles_have_stars_and_others_none() {
@@ -195,12 +194,7 @@ mod tests {
             let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
             let mut proofs = 0;
             for _ in 0..20_000 {
-                let (r, phi, theta) = (
-                    reach * rng.random::<f64>().sqrt(),
-                    TAU * rng.random::<f64>(),
-                    TAU * rng.random::<f64>(),
-                );
-                let m = Motion { c: theta.cos(), s: theta.sin(), t: Vec2::new(r * phi.cos(), r * phi.sin()) };
+                let m = Motion::random_within(&mut rng, reach);
                 if stars_overlap(sa, sb, &m, tol) {
                     proofs += 1;
                     assert!(edge_pairs_overlap(&a, &b, &m, tol), "k={ka}, {kb}: {m:?}");
