@@ -112,7 +112,10 @@ pub fn load_start(plan: &RunPlan) -> Result<Option<Packing>> {
 /// Observer that feeds the progress bar and watches for Ctrl-C.
 struct SeedObserver<'a> {
     bar: &'a ProgressBar,
-    best: &'a Mutex<f64>,
+    /// Best density and trial movements over all seeds, for the bar.
+    shared: &'a Mutex<(f64, u64)>,
+    /// This seed's trial movements already added to `shared`.
+    counted: u64,
     started: Instant,
     shown: &'a AtomicBool,
     /// Reference density, for the times to reach it.
@@ -155,11 +158,12 @@ impl Observer for SeedObserver<'_> {
             }
         }
         if p.cycle.is_multiple_of(16) {
-            let mut best = self.best.lock().expect("progress lock");
-            if p.best_phi > *best {
-                *best = p.best_phi;
-                self.bar.set_message(format!("best φ {:.9}", *best));
-            }
+            let mut shared = self.shared.lock().expect("progress lock");
+            let (best, moves) = &mut *shared;
+            *best = best.max(p.best_phi);
+            *moves += p.trial_moves - self.counted;
+            self.counted = p.trial_moves;
+            self.bar.set_message(format!("best φ {best:.9}, {:.1} M trial movements", *moves as f64 * 1e-6));
             if !self.shown.load(Ordering::Relaxed) && self.started.elapsed() > Duration::from_secs(1) {
                 self.shown.store(true, Ordering::Relaxed);
                 self.bar.set_draw_target(ProgressDrawTarget::stderr());
@@ -188,7 +192,7 @@ pub fn run_seeds(
     reference: Option<f64>,
     bar: &ProgressBar,
 ) -> Vec<SeedResult> {
-    let best = Mutex::new(0.0);
+    let shared = Mutex::new((0.0, 0));
     let shown = AtomicBool::new(false);
     let started = Instant::now();
     let shape = &plan.shape.shape;
@@ -200,7 +204,8 @@ pub fn run_seeds(
             };
             let observer = SeedObserver {
                 bar,
-                best: &best,
+                shared: &shared,
+                counted: 0,
                 started,
                 shown: &shown,
                 reference,
