@@ -196,7 +196,7 @@ pub fn run_seeds(
     let shown = AtomicBool::new(false);
     let started = Instant::now();
     let shape = &plan.shape.shape;
-    let tasks: Vec<Mutex<Option<SeedTask<'_>>>> = (1..=plan.seeds)
+    let tasks: Vec<Mutex<SeedTask<'_>>> = (1..=plan.seeds)
         .map(|seed| {
             let search = match start {
                 Some(p) => SeedSearch::from_start(shape, p.clone(), &plan.schedule),
@@ -214,7 +214,7 @@ pub fn run_seeds(
                 slice_started: started,
                 trial_moves: 0,
             };
-            Mutex::new(Some(SeedTask { search, rng: ChaCha8Rng::seed_from_u64(seed), observer }))
+            Mutex::new(SeedTask { search, rng: ChaCha8Rng::seed_from_u64(seed), observer })
         })
         .collect();
     // Seeds waiting for a thread, by (trial movements, seed).
@@ -225,22 +225,22 @@ pub fn run_seeds(
             // (The queue's lock must not be held while the seed runs.)
             let next = waiting.lock().expect("seed queue").pop_first();
             let Some((_, seed)) = next else { break };
-            let slot = &tasks[(seed - 1) as usize];
-            let mut task = slot.lock().expect("seed").take().expect("a waiting seed is in its slot");
+            // Only the thread that took the seed from the queue locks it.
+            let mut guard = tasks[(seed - 1) as usize].lock().expect("seed");
+            let task = &mut *guard;
             let t0 = Instant::now();
             task.observer.slice_started = t0;
             let outcome = task.search.advance(&mut task.rng, &mut task.observer, || t0.elapsed() < SLICE);
             task.observer.on_core += t0.elapsed();
-            task.observer.slice_started = Instant::now();
+            let (elapsed, time_to_gap, moves) =
+                (task.observer.on_core, task.observer.reached, task.observer.trial_moves);
+            drop(guard);
             match outcome {
                 Some(outcome) => {
                     bar.inc(1);
-                    let (elapsed, time_to_gap) = (task.observer.on_core, task.observer.reached);
                     results.lock().expect("results").push(SeedResult { seed, outcome, elapsed, time_to_gap });
                 }
                 None => {
-                    let moves = task.observer.trial_moves;
-                    *slot.lock().expect("seed") = Some(task);
                     waiting.lock().expect("seed queue").insert((moves, seed));
                 }
             }

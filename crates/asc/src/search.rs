@@ -258,11 +258,6 @@ enum Step<'a> {
     Moving,
 }
 
-/// Whether quenches from starts of this kind rotate particles in pairs.
-fn rotates_in_pairs(kind: StartKind) -> bool {
-    matches!(kind, StartKind::InvertedPairs | StartKind::InvertedLattice)
-}
-
 /// How a stage cycle ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum StageStatus {
@@ -325,8 +320,7 @@ impl<'a> SeedSearch<'a> {
             match std::mem::replace(&mut self.step, Step::Moving) {
                 Step::NextQuench { q, totals, best } => self.start_quench(q, totals, best, rng),
                 Step::Quench { q, single, mut state, mut run, best } => {
-                    let paired = !single && rotates_in_pairs(self.schedule.starts.for_start(q));
-                    let stage = if paired { &self.paired_quench } else { &self.quench };
+                    let stage = self.quench_stage(q, single);
                     let status = state.stage_cycle(&mut run, stage, Phase::Quench, polish, rng, observer);
                     self.step = match status {
                         StageStatus::Going => Step::Quench { q, single, state, run, best },
@@ -356,6 +350,16 @@ impl<'a> SeedSearch<'a> {
         }
     }
 
+    /// The stage of quench `q` (`single`: of its one-particle quench).
+    fn quench_stage(&self, q: usize, single: bool) -> &Stage {
+        let kind = self.schedule.starts.for_start(q);
+        if !single && matches!(kind, StartKind::InvertedPairs | StartKind::InvertedLattice) {
+            &self.paired_quench
+        } else {
+            &self.quench
+        }
+    }
+
     /// Starts quench `q`, or the main stage once the quenches are done.
     fn start_quench<R: Rng>(
         &mut self,
@@ -382,8 +386,7 @@ impl<'a> SeedSearch<'a> {
             random_start_with(shape, n, self.start_density, kind, rng)
         };
         let state = Box::new(Search::continuing(shape, start, totals, best_phi_all));
-        let stage = if !single && rotates_in_pairs(kind) { &self.paired_quench } else { &self.quench };
-        let run = StageRun::new(stage, &state);
+        let run = StageRun::new(self.quench_stage(q, single), &state);
         self.step = Step::Quench { q, single, state, run, best };
     }
 
@@ -410,7 +413,7 @@ impl<'a> SeedSearch<'a> {
             let best_phi_all = best.as_ref().map(|b| b.best_phi_all);
             let start = inverted_copies(shape, &state.best, n, (q / 2) % 2);
             let state = Box::new(Search::continuing(shape, start, totals, best_phi_all));
-            let run = StageRun::new(&self.paired_quench, &state);
+            let run = StageRun::new(self.quench_stage(q, false), &state);
             return Step::Quench { q, single: false, state, run, best };
         }
         if best.as_ref().is_none_or(|b| state.best_phi > b.best_phi) {
