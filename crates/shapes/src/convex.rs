@@ -232,7 +232,7 @@ impl RectStar {
 pub(crate) fn rect_star_overlap(a: &RectStar, b: &RectStar, m: &Motion, tol: f64) -> bool {
     let d = m.apply(b.center) - a.center;
     let (ua, va) = (a.u, Vec2::new(-a.u.y, a.u.x));
-    let ub = Vec2::new(m.c * b.u.x - m.s * b.u.y, m.s * b.u.x + m.c * b.u.y);
+    let ub = m.rotate(b.u);
     let vb = Vec2::new(-ub.y, ub.x);
     let ac = ua.dot(&ub).abs();
     let as_ = va.dot(&ub).abs();
@@ -271,6 +271,11 @@ impl Motion {
     #[inline(always)]
     pub fn apply(&self, p: Vec2) -> Vec2 {
         Vec2::new(self.c * p.x - self.s * p.y + self.t.x, self.s * p.x + self.c * p.y + self.t.y)
+    }
+    /// Rotates by the rotation (no translation).
+    #[inline(always)]
+    pub fn rotate(&self, p: Vec2) -> Vec2 {
+        Vec2::new(self.c * p.x - self.s * p.y, self.s * p.x + self.c * p.y)
     }
     /// Rotates by the inverse rotation.
     #[inline(always)]
@@ -364,7 +369,7 @@ fn separated_on_own_axes(p: &ConvexPolygon, q: &ConvexPolygon, c: f64, s: f64, t
 #[inline(always)]
 pub(crate) fn rect_rect_overlap(p: &Rect, q: &Rect, m: &Motion, tol: f64) -> bool {
     let d = m.apply(q.center) - p.center;
-    let uq = Vec2::new(m.c * q.u.x - m.s * q.u.y, m.s * q.u.x + m.c * q.u.y);
+    let uq = m.rotate(q.u);
     let (up, vp) = (p.u, Vec2::new(-p.u.y, p.u.x));
     let vq = Vec2::new(-uq.y, uq.x);
     // |cos| and |sin| of the angle between the rectangles' axes.

@@ -151,9 +151,8 @@ pub(crate) fn convex_arcs_overlap(a: &ConvexArcs, b: &ConvexArcs, m: &Motion, to
     if d == 0.0 {
         return true;
     }
-    let rot = |v: Vec2| Vec2::new(m.c * v.x - m.s * v.y, m.s * v.x + m.c * v.y);
     // b's normal ranges as seen in a's frame: u with −Rᵀu in the range.
-    let b_dir = |v: Vec2| -rot(v);
+    let b_dir = |v: Vec2| -m.rotate(v);
     let dir = t / d;
     let reach = (a.floor + b.floor - tol) / d;
     let (ka, kb) = (a.len(), b.len());
@@ -188,7 +187,7 @@ pub(crate) fn convex_arcs_overlap(a: &ConvexArcs, b: &ConvexArcs, m: &Motion, to
             last |= past;
         }
         // Largest gap over directions from lo to hi.
-        let w = t + rot(fb.p) - fa.p;
+        let w = t + m.rotate(fb.p) - fa.p;
         let inside = (cross(lo, w) >= 0.0) & (cross(w, hi) >= 0.0) & (w.dot(&(lo + hi)) >= 0.0);
         let (wl, wh) = (w.dot(&lo), w.dot(&hi));
         let ends = if wl > wh { wl } else { wh };

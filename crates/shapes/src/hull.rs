@@ -262,7 +262,7 @@ fn apart(a: &impl Support, b: &impl Support, m: &Motion, tol: f64) -> bool {
     // On b's direction n (b's frame), turned into a's frame: a's points sit
     // at (R n)·(p − t).
     let (n, h) = b.facing(m.inverse().t);
-    let w = Vec2::new(m.c * n.x - m.s * n.y, m.s * n.x + m.c * n.y);
+    let w = m.rotate(n);
     let gap_b = a.lowest(w) - w.dot(&m.t) - h;
     // One branch for both (the first alone would mispredict as often).
     (gap_a >= tol) | (gap_b >= tol)

@@ -127,8 +127,7 @@ impl Placed {
     /// The rectangle's centre and axis moved by `m`.
     #[inline(always)]
     pub fn moved_box(&self, m: &Motion) -> (Vec2, Vec2) {
-        let u = self.box_u;
-        (m.apply(self.box_center), Vec2::new(m.c * u.x - m.s * u.y, m.s * u.x + m.c * u.y))
+        (m.apply(self.box_center), m.rotate(self.box_u))
     }
 
     /// The edge moved by `m`, its bounding circle centre and rectangle

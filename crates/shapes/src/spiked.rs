@@ -64,13 +64,7 @@ struct Stick {
 impl Stick {
     #[inline(always)]
     fn moved(s: &Placed, m: &Motion) -> Stick {
-        let u = s.box_u;
-        Stick {
-            from: m.apply(s.from),
-            to: m.apply(s.to),
-            u: Vec2::new(m.c * u.x - m.s * u.y, m.s * u.x + m.c * u.y),
-            len: s.len,
-        }
+        Stick { from: m.apply(s.from), to: m.apply(s.to), u: m.rotate(s.box_u), len: s.len }
     }
 
     /// The general search's crossing of an edge `e` of the other shape and

@@ -123,7 +123,7 @@ pub(crate) fn stars_overlap(a: &Star, b: &Star, m: &Motion, tol: f64) -> bool {
     let ra = &a.orders[facing(a.orders[0].map(|r| r.v.dot(&t)))];
     let rb = &b.orders[facing(b.orders[0].map(|r| r.v.dot(&o)))];
     // b's directions in a's frame.
-    let w = rb.map(|r| Vec2::new(m.c * r.v.x - m.s * r.v.y, m.s * r.v.x + m.c * r.v.y));
+    let w = rb.map(|r| m.rotate(r.v));
     let pair = |i: usize, j: usize| rays_overlap(&ra[i], &rb[j], w[j], t, tol);
     pair(0, 0) || pair(0, 1) || pair(0, 2) || pair(1, 0) || pair(2, 0)
 }
