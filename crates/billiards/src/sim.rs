@@ -760,7 +760,8 @@ impl Simulation {
         // predictable. Two neighbours are tested at a time, one in each
         // lane of the vector unit (an odd list repeats its last entry in
         // the second lane), each lane keeping its own earliest; the place
-        // is kept as a float so that its select stays in the vector unit.
+        // is kept as the bits of a float so that its select stays in the
+        // vector unit.
         let mut lane_t = [f64::INFINITY; 2];
         let mut lane_at = [0.0f64; 2];
         let list = self.neighbours.get(i).get(from..).unwrap_or_default();
@@ -768,7 +769,7 @@ impl Simulation {
         let mut k = 0;
         while k < len {
             let at = [k, (k + 1).min(len - 1)];
-            let at_f = at.map(|k| k as f64);
+            let at_f = at.map(|k| f64::from_bits(k as u64));
             let entry = at.map(|k| list[k]);
             let bj = entry.map(|e| &self.bodies[(e & INDEX_MASK) as usize]);
             let sh = entry.map(|e| &self.shifts[(e >> INDEX_BITS) as usize]);
@@ -798,7 +799,7 @@ impl Simulation {
             k += 2;
         }
         let l = (lane_t[1] < lane_t[0]) as usize;
-        let (mut best_t, best_at) = (lane_t[l], lane_at[l] as usize);
+        let (mut best_t, best_at) = (lane_t[l], lane_at[l].to_bits() as usize);
         // The winner's entry, and its trajectory counter now (at the
         // prediction).
         let best_entry = list.get(best_at).copied().unwrap_or(0);
