@@ -205,9 +205,6 @@ pub struct Simulation {
     /// Per body: its neighbours, each `j | code << INDEX_BITS`, where body
     /// `j`'s image shifted by `shifts[code]` is the one near this body.
     neighbours: Grid,
-    /// Per body, entry by entry with `neighbours`: the place of this body's
-    /// entry in the neighbour's list.
-    backs: Grid,
     /// Per body: centre when its neighbour list was built.
     anchors: Vec<[f64; 2]>,
     /// Per body: radius of its reach disk about the anchor.
@@ -249,6 +246,13 @@ pub struct Simulation {
     pub(crate) phi_scale: f64,
     /// Whether every size factor is 1 (no enlarged disk).
     equal_sizes: bool,
+}
+
+/// The entry for body `i` in the list of the neighbour in entry `e` of
+/// `i`'s list: the opposite image.
+#[inline]
+fn mirrored(i: usize, e: u32) -> u32 {
+    i as u32 | (8 - (e >> INDEX_BITS)) << INDEX_BITS
 }
 
 fn invalid(name: &'static str, reason: impl Into<String>) -> BilliardsError {
@@ -416,7 +420,6 @@ impl Simulation {
             wraps: [wrap_table(m[0], frame.periodic[0]), wrap_table(m[1], frame.periodic[1])],
             shifts,
             neighbours: Grid::new(n, 16),
-            backs: Grid::new(n, 16),
             anchors: vec![[0.0; 2]; n],
             reach: vec![0.0; n],
             skin,
@@ -566,7 +569,6 @@ impl Simulation {
         }
         self.cells = Grid::new(self.m[0] * self.m[1], self.cells.cap);
         self.neighbours = Grid::new(n, self.neighbours.cap);
-        self.backs = Grid::new(n, self.backs.cap);
         let r = self.radius();
         for k in 0..n {
             let b = &mut self.bodies[k];
@@ -577,18 +579,10 @@ impl Simulation {
         for k in 0..n {
             self.collect_neighbours(k, false);
         }
-        for i in 0..n {
-            for k in 0..self.neighbours.get(i).len() {
-                let j = (self.neighbours.get(i)[k] & INDEX_MASK) as usize;
-                let back = self.neighbours.get(j).iter().position(|&e| e & INDEX_MASK == i as u32);
-                self.backs.set(i, k, back.expect("neighbour lists are symmetric") as u32);
-            }
-        }
     }
 
     /// Fills body `i`'s neighbour list from the anchors in the 3 × 3 cells
-    /// about its own; with `both`, also adds `i` to each neighbour's list
-    /// (and links the two entries in `backs`; without, the caller does).
+    /// about its own; with `both`, also adds `i` to each neighbour's list.
     fn collect_neighbours(&mut self, i: usize, both: bool) {
         let mx = self.m[0];
         let ci = self.bodies[i].cell as usize;
@@ -614,12 +608,9 @@ impl Simulation {
                     let (d0, d1) = (aj[0] + o0, aj[1] + o1);
                     let sum = ri + self.reach[j as usize];
                     if d0 * d0 + d1 * d1 < sum * sum {
-                        let at = self.neighbours.push(i, j | code << INDEX_BITS);
-                        self.backs.push(i, 0);
+                        self.neighbours.push(i, j | code << INDEX_BITS);
                         if both {
-                            let back = self.neighbours.push(j as usize, i as u32 | (8 - code) << INDEX_BITS);
-                            self.backs.push(j as usize, at);
-                            self.backs.set(i, at as usize, back);
+                            self.neighbours.push(j as usize, i as u32 | (8 - code) << INDEX_BITS);
                         }
                     }
                 }
@@ -634,11 +625,12 @@ impl Simulation {
     fn escape(&mut self, i: usize) {
         self.advance(i);
         for k in 0..self.neighbours.get(i).len() {
-            let j = (self.neighbours.get(i)[k] & INDEX_MASK) as usize;
-            self.unlist(j, self.backs.get(i)[k]);
+            let e = self.neighbours.get(i)[k];
+            let j = (e & INDEX_MASK) as usize;
+            let back = self.entry_of(j, mirrored(i, e));
+            self.neighbours.swap_remove(j, back as u32);
         }
         self.neighbours.clear(i);
-        self.backs.clear(i);
         let x = self.bodies[i].x;
         let w = self.frame.wrap(x);
         if w != x {
@@ -661,30 +653,18 @@ impl Simulation {
         self.collect_neighbours(i, true);
     }
 
-    /// Removes entry `at` from body `j`'s neighbour list, moving the last
-    /// entry into its place (and its partner's back link with it).
-    fn unlist(&mut self, j: usize, at: u32) {
-        let moved = self.neighbours.swap_remove(j, at);
-        let back = self.backs.swap_remove(j, at);
-        if let (Some(m), Some(b)) = (moved, back) {
-            self.backs.set((m & INDEX_MASK) as usize, b as usize, at);
-        }
+    /// The place of entry `e` in body `i`'s neighbour list (which holds it).
+    #[inline]
+    fn entry_of(&self, i: usize, e: u32) -> usize {
+        let at = self.neighbours.get(i).iter().position(|&x| x == e);
+        debug_assert!(at.is_some(), "neighbour lists are symmetric");
+        at.unwrap_or(0)
     }
 
-    /// Swaps entries 0 and `k` of body `i`'s neighbour list (and their
-    /// back links).
+    /// Swaps entries 0 and `k` of body `i`'s neighbour list.
+    #[inline]
     fn move_to_front(&mut self, i: usize, k: usize) {
-        // The two grids grow in step, so they share their layout.
-        let cap = self.neighbours.cap;
-        debug_assert!(self.backs.cap == cap && k < self.neighbours.get(i).len());
-        let (entries, backs) = (&mut self.neighbours.items, &mut self.backs.items);
-        let (p0, pk) = (i * cap, i * cap + k);
-        entries.swap(p0, pk);
-        backs.swap(p0, pk);
-        let (e0, ek) = (entries[p0], entries[pk]);
-        let (b0, bk) = (backs[p0], backs[pk]);
-        backs[(e0 & INDEX_MASK) as usize * cap + b0 as usize] = 0;
-        backs[(ek & INDEX_MASK) as usize * cap + bk as usize] = k as u32;
+        self.neighbours.row_mut(i).swap(0, k);
     }
 
     /// Moves every body and the time origin to now.
@@ -928,15 +908,12 @@ impl Simulation {
                     self.collisions += 1;
                     // The partner's entry is where it was at the prediction
                     // unless an escape has rearranged the list since.
-                    let list = self.neighbours.get(i);
-                    let at = if list.get(e.at as usize) == Some(&e.other) {
+                    let at = if self.neighbours.get(i).get(e.at as usize) == Some(&e.other) {
                         e.at as usize
                     } else {
-                        let at = list.iter().position(|&x| x == e.other);
-                        debug_assert!(at.is_some(), "a colliding pair are neighbours");
-                        at.unwrap_or(0)
+                        self.entry_of(i, e.other)
                     };
-                    let back = self.backs.items[i * self.backs.cap + at] as usize;
+                    let back = self.entry_of(j, mirrored(i, e.other));
                     self.predict_apart(i, at);
                     self.predict_apart(j, back);
                 }
@@ -1180,6 +1157,13 @@ impl Grid {
         &self.items[start..start + self.len[c] as usize]
     }
 
+    /// List `c`, mutable.
+    #[inline]
+    fn row_mut(&mut self, c: usize) -> &mut [u32] {
+        let start = c * self.cap;
+        &mut self.items[start..start + self.len[c] as usize]
+    }
+
     /// Appends body `i` to cell `c`; returns its slot.
     fn push(&mut self, c: usize, i: u32) -> u32 {
         let slot = self.len[c] as usize;
@@ -1201,13 +1185,6 @@ impl Grid {
     /// Empties list `c`.
     fn clear(&mut self, c: usize) {
         self.len[c] = 0;
-    }
-
-    /// Overwrites entry `k` of list `c`.
-    #[inline]
-    fn set(&mut self, c: usize, k: usize, x: u32) {
-        debug_assert!(k < self.len[c] as usize);
-        self.items[c * self.cap + k] = x;
     }
 
     /// Removes the entry in `slot` of list `c` by moving the last one there;
@@ -1362,10 +1339,10 @@ mod tests {
             }
             expected.sort_unstable();
             assert_eq!(listed, expected, "neighbours of {i}");
-            for (k, &e) in sim.neighbours.get(i).iter().enumerate() {
-                let (j, back) = ((e & INDEX_MASK) as usize, sim.backs.get(i)[k] as usize);
-                assert_eq!(sim.neighbours.get(j)[back] & INDEX_MASK, i as u32, "back link {i} -> {j}");
-                assert_eq!(sim.backs.get(j)[back] as usize, k, "back link {j} -> {i}");
+            for &e in sim.neighbours.get(i) {
+                let j = (e & INDEX_MASK) as usize;
+                let back = sim.neighbours.get(j).iter().filter(|&&x| x == mirrored(i, e)).count();
+                assert_eq!(back, 1, "{j} lists {i} once, by the opposite image");
             }
         }
     }
