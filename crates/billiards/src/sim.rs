@@ -59,12 +59,11 @@ const RESOLUTION_FACTOR: f64 = 30.0;
 /// One moving disk.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Body {
-    /// Centre at time `t`.
+    /// Centre extrapolated back to the time origin along the current
+    /// velocity: the centre at time `t` is `x + v t`.
     pub x: [f64; 2],
     /// Velocity.
     pub v: [f64; 2],
-    /// Time of the stored centre.
-    pub t: f64,
     /// Size factor: radius is `s · R(t)`.
     pub s: f64,
     /// Index of the grid cell holding the anchor.
@@ -456,7 +455,7 @@ impl Simulation {
                 (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
             };
             let v = [normal(), normal()];
-            sim.bodies.push(Body { x: *p, v, t: 0.0, s: sizes[k], cell: 0, slot: 0, ver: 0 });
+            sim.bodies.push(Body { x: *p, v, s: sizes[k], cell: 0, slot: 0, ver: 0 });
         }
         sim.normalise_velocities()?;
         sim.restart();
@@ -504,19 +503,27 @@ impl Simulation {
         self.m
     }
 
-    fn advance_all(&mut self) {
+    /// Centre of body `b` now.
+    #[inline]
+    fn centre(&self, b: &Body) -> [f64; 2] {
+        [b.x[0] + b.v[0] * self.now, b.x[1] + b.v[1] * self.now]
+    }
+
+    /// Changes body `i`'s velocity by `dv` now, keeping its centre.
+    #[inline]
+    fn kick(&mut self, i: usize, dv: [f64; 2]) {
         let now = self.now;
-        for b in &mut self.bodies {
-            let dt = now - b.t;
-            b.x[0] += b.v[0] * dt;
-            b.x[1] += b.v[1] * dt;
-            b.t = now;
-        }
+        let b = &mut self.bodies[i];
+        b.v[0] += dv[0];
+        b.v[1] += dv[1];
+        b.x[0] -= dv[0] * now;
+        b.x[1] -= dv[1] * now;
     }
 
     /// Removes the mean velocity (fully periodic cells) and rescales to an
-    /// r.m.s. speed of one mean spacing per unit time.
+    /// r.m.s. speed of one mean spacing per unit time (at a time origin).
     fn normalise_velocities(&mut self) -> Result<f64, BilliardsError> {
+        debug_assert!(self.now == 0.0, "velocities are rescaled at a time origin");
         let n = self.bodies.len() as f64;
         if self.frame.periodic[0] && self.frame.periodic[1] && self.bodies.len() > 1 {
             let mut mean = [0.0; 2];
@@ -558,6 +565,7 @@ impl Simulation {
     /// body at its centre (optionally renumbering the bodies in cell order
     /// first), and rebuilds the cell grid and every neighbour list.
     fn anchor_all(&mut self, sort: bool) {
+        debug_assert!(self.now == 0.0, "bodies are anchored at a time origin");
         let n = self.bodies.len();
         for k in 0..n {
             let x = self.frame.wrap(self.bodies[k].x);
@@ -623,7 +631,6 @@ impl Simulation {
     /// lattice vector bumps its trajectory counter), anchors it at its centre
     /// and collects its neighbours afresh.
     fn escape(&mut self, i: usize) {
-        self.advance(i);
         for k in 0..self.neighbours.get(i).len() {
             let e = self.neighbours.get(i)[k];
             let j = (e & INDEX_MASK) as usize;
@@ -631,11 +638,12 @@ impl Simulation {
             self.neighbours.swap_remove(j, back as u32);
         }
         self.neighbours.clear(i);
-        let x = self.bodies[i].x;
+        let x = self.centre(&self.bodies[i]);
         let w = self.frame.wrap(x);
         if w != x {
-            self.bodies[i].x = w;
-            self.bodies[i].ver = self.bodies[i].ver.wrapping_add(1);
+            let b = &mut self.bodies[i];
+            b.x = [b.x[0] + (w[0] - x[0]), b.x[1] + (w[1] - x[1])];
+            b.ver = b.ver.wrapping_add(1);
         }
         let old = self.bodies[i].cell as usize;
         let new = self.cell_of(w);
@@ -667,15 +675,15 @@ impl Simulation {
         self.neighbours.row_mut(i).swap(0, k);
     }
 
-    /// Moves every body and the time origin to now.
+    /// Moves the time origin to now.
     fn reset_time_origin(&mut self) {
-        self.advance_all();
-        self.r0 = self.radius();
-        self.time_offset += self.now;
-        self.now = 0.0;
+        let now = self.now;
         for b in &mut self.bodies {
-            b.t = 0.0;
+            b.x = [b.x[0] + b.v[0] * now, b.x[1] + b.v[1] * now];
         }
+        self.r0 = self.radius();
+        self.time_offset += now;
+        self.now = 0.0;
     }
 
     /// Predicts every body afresh into an empty calendar (at a time origin,
@@ -703,7 +711,7 @@ impl Simulation {
         self.cal.set(i, e);
     }
 
-    /// Body `i`'s next event (bringing its stored centre to now).
+    /// Body `i`'s next event.
     fn next_event(&mut self, i: usize) -> Event {
         self.next_event_from(i, 0)
     }
@@ -722,14 +730,7 @@ impl Simulation {
     /// terms are computed once).
     fn next_event_sized<const EQUAL: bool>(&mut self, i: usize, from: usize) -> Event {
         let now = self.now;
-        let bi = {
-            let b = &mut self.bodies[i];
-            let dt = now - b.t;
-            b.x[0] += b.v[0] * dt;
-            b.x[1] += b.v[1] * dt;
-            b.t = now;
-            *b
-        };
+        let bi = self.bodies[i];
         let r_now = self.r0 + self.g * now;
         let g = self.g;
         let mut best_kind = K_PAIR;
@@ -753,11 +754,10 @@ impl Simulation {
             let entry = at.map(|k| list[k]);
             let bj = entry.map(|e| &self.bodies[(e & INDEX_MASK) as usize]);
             let sh = entry.map(|e| &self.shifts[(e >> INDEX_BITS) as usize]);
-            let dtj: [f64; 2] = from_fn(|l| now - bj[l].t);
             let w0: [f64; 2] = from_fn(|l| bj[l].v[0] - bi.v[0]);
             let w1: [f64; 2] = from_fn(|l| bj[l].v[1] - bi.v[1]);
-            let d0: [f64; 2] = from_fn(|l| bj[l].x[0] + bj[l].v[0] * dtj[l] + (sh[l][0] - bi.x[0]));
-            let d1: [f64; 2] = from_fn(|l| bj[l].x[1] + bj[l].v[1] * dtj[l] + (sh[l][1] - bi.x[1]));
+            let d0: [f64; 2] = from_fn(|l| bj[l].x[0] + (sh[l][0] - bi.x[0]) + w0[l] * now);
+            let d1: [f64; 2] = from_fn(|l| bj[l].x[1] + (sh[l][1] - bi.x[1]) + w1[l] * now);
             let ss: [f64; 2] = from_fn(|l| if EQUAL { 2.0 } else { bi.s + bj[l].s });
             let sig: [f64; 2] = from_fn(|l| ss[l] * r_now);
             let sigp: [f64; 2] = from_fn(|l| ss[l] * g);
@@ -787,10 +787,11 @@ impl Simulation {
         let best_ver = self.bodies.get((best_entry & INDEX_MASK) as usize).map_or(0, |b| b.ver);
 
         // Flat walls: gap h = n·x − offset − sR closes at rate g s − n·v.
+        let xi = self.centre(&bi);
         let r_i = bi.s * r_now;
         let g_i = bi.s * g;
         for (k, w) in self.walls.iter().enumerate() {
-            let h = w.normal[0] * bi.x[0] + w.normal[1] * bi.x[1] - w.offset - r_i;
+            let h = w.normal[0] * xi[0] + w.normal[1] * xi[1] - w.offset - r_i;
             let rate = w.normal[0] * bi.v[0] + w.normal[1] * bi.v[1] - g_i;
             if rate < 0.0 {
                 let t = now + h.max(0.0) / -rate;
@@ -803,7 +804,7 @@ impl Simulation {
         }
         // Circular wall: |x + v u| = (Rc − r) − g u.
         if let Some(rc) = self.circle
-            && let Some(u) = exit_time(bi.x, bi.v, rc - r_i, g_i)
+            && let Some(u) = exit_time(xi, bi.v, rc - r_i, g_i)
         {
             let t = now + u;
             if t < best_t {
@@ -817,7 +818,7 @@ impl Simulation {
         // (room − g u), is convex in u and negative now: if it is still
         // negative at the earliest event so far, the escape comes later.
         let a = self.anchors[i];
-        let p = [bi.x[0] - a[0], bi.x[1] - a[1]];
+        let p = [xi[0] - a[0], xi[1] - a[1]];
         let room = self.reach[i] - r_i;
         let u = best_t - now;
         let (q0, q1, left) = (p[0] + bi.v[0] * u, p[1] + bi.v[1] * u, room - g_i * u);
@@ -835,21 +836,12 @@ impl Simulation {
         Event { t: best_t, other: best_other, ver: best_ver, at: (from + best_at) as u32, kind: best_kind }
     }
 
-    fn advance(&mut self, i: usize) {
-        let b = &mut self.bodies[i];
-        let dt = self.now - b.t;
-        b.x[0] += b.v[0] * dt;
-        b.x[1] += b.v[1] * dt;
-        b.t = self.now;
-    }
-
     /// Elastic collision of `i` with the image `shifts[code]` of `j`.
     fn collide_pair(&mut self, i: usize, j: usize, code: u32) {
-        self.advance(i);
-        self.advance(j);
         let (bi, bj) = (self.bodies[i], self.bodies[j]);
+        let (xi, xj) = (self.centre(&bi), self.centre(&bj));
         let sh = self.shifts[code as usize];
-        let d = [bj.x[0] + sh[0] - bi.x[0], bj.x[1] + sh[1] - bi.x[1]];
+        let d = [xj[0] + sh[0] - xi[0], xj[1] + sh[1] - xi[1]];
         let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
         if len > 0.0 {
             let nrm = [d[0] / len, d[1] / len];
@@ -861,12 +853,8 @@ impl Simulation {
                 self.v2 -= 2.0 * k * sigp;
                 self.load[i] -= k;
                 self.load[j] -= k;
-                let (vi, vj) = (&mut self.bodies[i].v, [k * nrm[0], k * nrm[1]]);
-                vi[0] += vj[0];
-                vi[1] += vj[1];
-                let v = &mut self.bodies[j].v;
-                v[0] -= vj[0];
-                v[1] -= vj[1];
+                self.kick(i, [k * nrm[0], k * nrm[1]]);
+                self.kick(j, [-k * nrm[0], -k * nrm[1]]);
             }
         }
         self.bodies[i].ver = self.bodies[i].ver.wrapping_add(1);
@@ -875,16 +863,15 @@ impl Simulation {
 
     fn reflect(&mut self, i: usize, nrm: [f64; 2]) {
         // `nrm` points into the container; the normal speed becomes 2g − v_n.
-        let g = self.bodies[i].s * self.g;
-        let b = &mut self.bodies[i];
+        let b = self.bodies[i];
+        let g = b.s * self.g;
         let vn = b.v[0] * nrm[0] + b.v[1] * nrm[1];
         if vn < g {
             let k = 2.0 * (g - vn);
             self.v2 += 2.0 * k * g;
-            b.v[0] += k * nrm[0];
-            b.v[1] += k * nrm[1];
+            self.kick(i, [k * nrm[0], k * nrm[1]]);
         }
-        b.ver = b.ver.wrapping_add(1);
+        self.bodies[i].ver = b.ver.wrapping_add(1);
     }
 
     /// Processes events until `count` more collisions have happened or the
@@ -919,14 +906,12 @@ impl Simulation {
                 }
                 K_WALL => {
                     let w = self.walls[e.other as usize].normal;
-                    self.advance(i);
                     self.reflect(i, w);
                     self.collisions += 1;
                     self.predict(i);
                 }
                 K_CIRCLE => {
-                    self.advance(i);
-                    let x = self.bodies[i].x;
+                    let x = self.centre(&self.bodies[i]);
                     let l = (x[0] * x[0] + x[1] * x[1]).sqrt();
                     if l > 0.0 {
                         self.reflect(i, [-x[0] / l, -x[1] / l]);
@@ -962,14 +947,14 @@ impl Simulation {
 
     fn end_window(&mut self) -> Result<f64, BilliardsError> {
         self.next_window = self.collisions + self.window;
-        self.advance_all();
         let r = self.radius();
         let growth = if r > 0.0 { (r - self.last_r) / r } else { f64::INFINITY };
         self.last_r = r;
         self.last_growth = growth;
-        self.close_segment()?;
-        let g = self.scheduled_growth(r);
+        let dt = self.now;
         self.reset_time_origin();
+        self.close_segment(dt)?;
+        let g = self.scheduled_growth(r);
         // At the time origin a new rate keeps R continuous.
         self.g = g;
         self.anchor_all(self.bodies.len() >= SORT_MIN_N);
@@ -977,11 +962,11 @@ impl Simulation {
         Ok(growth)
     }
 
-    /// Ends a stretch of constant kinetic scale: adds its time and its
-    /// time-integrated kinetic energy to the window's, and rescales the
-    /// velocities (the heat drain). Leaves the calendar to the caller.
-    fn close_segment(&mut self) -> Result<(), BilliardsError> {
-        let dt = self.now;
+    /// Ends a stretch of constant kinetic scale, `dt` long, at a time
+    /// origin: adds its time and its time-integrated kinetic energy to the
+    /// window's, and rescales the velocities (the heat drain). Leaves the
+    /// calendar to the caller.
+    fn close_segment(&mut self, dt: f64) -> Result<(), BilliardsError> {
         let v2_end = self.v2;
         let v2_start = self.bodies.len() as f64 * self.speed * self.speed;
         // KE = Σ|v|²/2, averaged over the stretch (it only grows, smoothly).
@@ -1089,9 +1074,8 @@ impl Simulation {
 
     /// Centres (wrapped into the frame), size factors and base radius now,
     /// in the original numbering.
-    pub(crate) fn state(&mut self) -> (Vec<[f64; 2]>, Vec<f64>, f64) {
-        self.advance_all();
-        let pos = self.by_id(self.bodies.iter().map(|b| self.frame.wrap(b.x)));
+    pub(crate) fn state(&self) -> (Vec<[f64; 2]>, Vec<f64>, f64) {
+        let pos = self.by_id(self.bodies.iter().map(|b| self.frame.wrap(self.centre(b))));
         let s = self.by_id(self.bodies.iter().map(|b| b.s));
         (pos, s, self.radius())
     }
@@ -1257,7 +1241,6 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         let mut sim = Simulation::new(&params, &mut rng).unwrap();
         sim.run_until(20_000).unwrap();
-        sim.advance_all();
         let p: [f64; 2] = sim.bodies.iter().fold([0.0, 0.0], |a, b| [a[0] + b.v[0], a[1] + b.v[1]]);
         assert!(p[0].abs() < 1e-9 && p[1].abs() < 1e-9, "{p:?}");
         let (pos, s, r) = sim.state();
@@ -1306,12 +1289,12 @@ mod tests {
     /// with the image code of the nearest image, and no other pair does;
     /// every body is inside its reach disk and listed in its anchor's cell.
     fn check_neighbour_lists(sim: &mut Simulation) {
-        sim.advance_all();
         let n = sim.bodies.len();
         let r = sim.radius();
         for i in 0..n {
             let b = sim.bodies[i];
-            let off = [b.x[0] - sim.anchors[i][0], b.x[1] - sim.anchors[i][1]];
+            let x = sim.centre(&b);
+            let off = [x[0] - sim.anchors[i][0], x[1] - sim.anchors[i][1]];
             let room = sim.reach[i] - b.s * r;
             assert!((off[0] * off[0] + off[1] * off[1]).sqrt() <= room * (1.0 + 1e-9) + 1e-15, "{i} escaped");
             assert_eq!(sim.cells.get(b.cell as usize)[b.slot as usize] as usize, i);
