@@ -8,8 +8,10 @@
 //! bodies, with a sentinel node of its own (a body without an event is
 //! linked to itself), so changing a body's event unlinks it and links it
 //! elsewhere in constant time and without a branch; only the bucket being
-//! served is searched for its earliest event, and it holds a handful. The width is chosen from the events themselves
-//! whenever the calendar is refilled (`arrange`).
+//! served is searched for its earliest event, and it holds a handful. A
+//! node keeps its body's event time next to its links, so the search reads
+//! one array. The width is chosen from the events themselves whenever the
+//! calendar is refilled (`arrange`).
 
 /// Mean number of events per bucket the width is chosen for.
 const EVENTS_PER_BUCKET: f64 = 4.0;
@@ -19,9 +21,6 @@ const RING_PER_BODY: f64 = 4.0;
 
 /// Fewest events between two measurements of the event rate.
 const MIN_CHECK: u64 = 256;
-
-/// The `slot` of a body without a (finite) event.
-const NONE: u32 = u32::MAX;
 
 /// Largest bucket number used (far beyond any horizon, and small enough
 /// that adding a ring length cannot overflow).
@@ -44,23 +43,39 @@ pub(crate) struct Event {
     pub kind: u8,
 }
 
-/// A body's event and the list holding it.
+/// A list node: a body, with the time of its event, or a sentinel.
 #[derive(Clone, Copy, Debug)]
-struct Entry {
-    ev: Event,
-    /// Ring slot of the bucket holding the event, `ring` for the overflow
-    /// list, `ring + 1` for the bucket being served, or [`NONE`].
-    slot: u32,
+struct Node {
+    /// Time of the body's event, negated unless it is filed near: in the
+    /// ring or the bucket being served (see [`time`]).
+    t: f64,
+    next: u32,
+    prev: u32,
+}
+
+/// The time of an event from the one its node keeps (times are never
+/// negative; a zero filed near keeps its sign).
+#[inline]
+fn time(t: f64) -> f64 {
+    if t < 0.0 { -t } else { t }
+}
+
+/// The rest of a body's event.
+#[derive(Clone, Copy, Debug)]
+struct Tag {
+    other: u32,
+    ver: u32,
+    at: u32,
+    kind: u8,
 }
 
 /// One event per body, in buckets of time (see the module docs).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Calendar {
-    entries: Vec<Entry>,
-    /// (next, previous) of every node: the bodies, then the sentinels of
-    /// the ring buckets, of the overflow list and of the bucket being
-    /// served.
-    links: Vec<[u32; 2]>,
+    tags: Vec<Tag>,
+    /// The bodies, then the sentinels of the ring buckets, of the overflow
+    /// list and of the bucket being served.
+    nodes: Vec<Node>,
     /// Ring slots (a power of two).
     ring: usize,
     /// Buckets per unit time.
@@ -69,8 +84,8 @@ pub(crate) struct Calendar {
     cur: u64,
     /// First bucket number the ring does not cover.
     end: u64,
-    /// Events filed in ring buckets (not counting the current one).
-    in_ring: usize,
+    /// Events filed near.
+    near: usize,
     /// Events to come up between two measurements of their rate.
     check: u64,
     /// Events come up since the last measurement.
@@ -85,20 +100,21 @@ impl Calendar {
     /// Sentinel node of list `slot`.
     #[inline]
     fn sentinel(&self, slot: usize) -> usize {
-        self.entries.len() + slot
+        self.tags.len() + slot
     }
 
     /// Empties list `slot`.
     #[inline]
     fn clear(&mut self, slot: usize) {
         let s = self.sentinel(slot);
-        self.links[s] = [s as u32; 2];
+        let node = &mut self.nodes[s];
+        (node.next, node.prev) = (s as u32, s as u32);
     }
 
     /// First node of list `slot` (its sentinel if empty).
     #[inline]
     fn front(&self, slot: usize) -> usize {
-        self.links[self.sentinel(slot)][0] as usize
+        self.nodes[self.sentinel(slot)].next as usize
     }
 
     #[inline]
@@ -110,23 +126,27 @@ impl Calendar {
     /// The event of body `i`.
     #[inline]
     pub fn event(&self, i: usize) -> Event {
-        self.entries[i].ev
+        let Tag { other, ver, at, kind } = self.tags[i];
+        Event { t: time(self.nodes[i].t), other, ver, at, kind }
     }
 
     /// Refills the calendar with the events `events` (one per body, at or
     /// after `now`). The bucket width is the one last measured, or at the
     /// first filling an estimate from the earliest tenth of the events.
     pub fn arrange(&mut self, now: f64, events: impl Iterator<Item = Event>) {
-        self.entries.clear();
-        self.entries.extend(events.map(|ev| Entry { ev, slot: NONE }));
-        let n = self.entries.len();
+        self.tags.clear();
+        self.nodes.clear();
+        for e in events {
+            self.tags.push(Tag { other: e.other, ver: e.ver, at: e.at, kind: e.kind });
+            self.nodes.push(Node { t: e.t, next: 0, prev: 0 });
+        }
+        let n = self.tags.len();
         self.check = (n as u64).max(MIN_CHECK);
         self.ring = ((RING_PER_BODY * n as f64) as usize).next_power_of_two();
-        self.links.clear();
-        self.links.extend((0..(n + self.ring + 2) as u32).map(|k| [k; 2]));
+        self.nodes.resize(n + self.ring + 2, Node { t: 0.0, next: 0, prev: 0 });
         if self.inv_width == 0.0 {
             let mut ahead: Vec<f64> =
-                self.entries.iter().map(|e| e.ev.t - now).filter(|t| t.is_finite()).collect();
+                self.nodes[..n].iter().map(|b| b.t - now).filter(|t| t.is_finite()).collect();
             let rate = if ahead.is_empty() {
                 0.0
             } else {
@@ -147,11 +167,11 @@ impl Calendar {
         for slot in 0..self.ring + 2 {
             self.clear(slot);
         }
-        self.in_ring = 0;
+        self.near = 0;
         self.cur = self.bucket(now);
         self.end = self.cur + self.ring as u64;
-        for i in 0..self.entries.len() {
-            self.file(i);
+        for i in 0..self.tags.len() {
+            self.file(i, time(self.nodes[i].t));
         }
     }
 
@@ -172,74 +192,94 @@ impl Calendar {
     }
 
     /// Gives body `i` the event `e`.
-    #[inline]
+    #[inline(always)]
     pub fn set(&mut self, i: usize, e: Event) {
-        self.unlink(i);
-        self.entries[i].ev = e;
-        self.file(i);
+        // Out of the list holding it (a body without an event is linked to
+        // itself), then filed afresh.
+        let Node { t, next, prev } = self.nodes[i];
+        self.nodes[prev as usize].next = next;
+        self.nodes[next as usize].prev = prev;
+        self.near -= (t >= 0.0) as usize;
+        self.tags[i] = Tag { other: e.other, ver: e.ver, at: e.at, kind: e.kind };
+        self.file(i, e.t);
     }
 
-    /// Takes body `i` out of the list holding it (and links it to itself).
+    /// Files body `i`, in no list and not counted as near, with the time
+    /// `t` of its event.
     #[inline]
-    fn unlink(&mut self, i: usize) {
-        let [next, prev] = self.links[i];
-        self.links[prev as usize][0] = next;
-        self.links[next as usize][1] = prev;
-        self.links[i] = [i as u32; 2];
-        self.in_ring -= ((self.entries[i].slot as usize) < self.ring) as usize;
-    }
-
-    /// Files body `i` (linked to itself) by the time of its event.
-    #[inline]
-    fn file(&mut self, i: usize) {
-        let t = self.entries[i].ev.t;
+    fn file(&mut self, i: usize, t: f64) {
         if !t.is_finite() {
-            self.entries[i].slot = NONE;
+            self.nodes[i] = Node { t: -t, next: i as u32, prev: i as u32 };
             return;
         }
         let b = self.bucket(t);
-        let slot = if b <= self.cur {
-            self.ring + 1
+        let (slot, t) = if b <= self.cur {
+            (self.ring + 1, t)
         } else if b < self.end {
-            self.in_ring += 1;
-            (b as usize) & (self.ring - 1)
+            ((b as usize) & (self.ring - 1), t)
         } else {
-            self.ring
+            (self.ring, -t)
         };
-        self.entries[i].slot = slot as u32;
+        self.near += (t >= 0.0) as usize;
         let s = self.sentinel(slot);
-        let first = self.links[s][0];
-        self.links[i] = [first, s as u32];
-        self.links[first as usize][1] = i as u32;
-        self.links[s][0] = i as u32;
+        let first = self.nodes[s].next;
+        self.nodes[i] = Node { t, next: first, prev: s as u32 };
+        self.nodes[first as usize].prev = i as u32;
+        self.nodes[s].next = i as u32;
     }
 
-    /// The body with the earliest event (of equal times, any), or `None`
-    /// when no body has an event.
+    /// The body with the earliest event (of equal times, the one filed
+    /// last), or `None` when no body has an event.
+    #[inline]
     pub fn first(&mut self) -> Option<usize> {
+        if self.since_pops < self.check
+            && let Some(i) = self.earliest()
+        {
+            return Some(i);
+        }
+        self.first_after_bucket()
+    }
+
+    /// The body with the earliest event in the bucket being served, if any.
+    #[inline]
+    fn earliest(&mut self) -> Option<usize> {
+        let cs = self.sentinel(self.ring + 1);
+        let mut j = self.nodes[cs].next as usize;
+        if j == cs {
+            return None;
+        }
+        // The earliest by a select, not a branch (as good as random).
+        let Node { t: mut best_t, next, .. } = self.nodes[j];
+        let mut best = j;
+        j = next as usize;
+        while j != cs {
+            let Node { t, next, .. } = self.nodes[j];
+            best = if t < best_t { j } else { best };
+            best_t = if t < best_t { t } else { best_t };
+            j = next as usize;
+        }
+        self.last_t = best_t;
+        self.since_pops += 1;
+        Some(best)
+    }
+
+    /// [`Calendar::first`] when the rate is due to be measured or the
+    /// bucket being served is empty.
+    #[inline(never)]
+    fn first_after_bucket(&mut self) -> Option<usize> {
         if self.since_pops >= self.check {
             self.retune();
         }
         let (overflow, current) = (self.ring, self.ring + 1);
         let cs = self.sentinel(current);
         loop {
-            let mut j = self.front(current);
-            if j != cs {
-                // The earliest by a select, not a branch (as good as random).
-                let (mut best_t, mut best) = (self.entries[j].ev.t, j);
-                j = self.links[j][0] as usize;
-                while j != cs {
-                    let t = self.entries[j].ev.t;
-                    best = if t < best_t { j } else { best };
-                    best_t = if t < best_t { t } else { best_t };
-                    j = self.links[j][0] as usize;
-                }
-                self.last_t = best_t;
-                self.since_pops += 1;
-                return Some(best);
+            if let Some(i) = self.earliest() {
+                return Some(i);
             }
             let os = self.sentinel(overflow);
-            if self.in_ring > 0 {
+            // The bucket being served is empty: the near events are the
+            // ring's.
+            if self.near > 0 {
                 self.cur += 1;
             } else {
                 // Nothing in the ring: jump to the earliest overflow bucket.
@@ -249,8 +289,8 @@ impl Calendar {
                 }
                 let mut b = LAST_BUCKET;
                 while j != os {
-                    b = b.min(self.bucket(self.entries[j].ev.t));
-                    j = self.links[j][0] as usize;
+                    b = b.min(self.bucket(time(self.nodes[j].t)));
+                    j = self.nodes[j].next as usize;
                 }
                 self.cur = b;
                 self.end = b;
@@ -262,27 +302,21 @@ impl Calendar {
                 let mut j = self.front(overflow);
                 self.clear(overflow);
                 while j != os {
-                    let next = self.links[j][0] as usize;
-                    self.links[j] = [j as u32; 2];
-                    self.file(j);
-                    j = next;
+                    let Node { t, next, .. } = self.nodes[j];
+                    self.file(j, time(t));
+                    j = next as usize;
                 }
             }
             // Serve the bucket: its list becomes the current one.
             let slot = (self.cur as usize) & (self.ring - 1);
             let ss = self.sentinel(slot);
-            let [first, last] = self.links[ss];
+            let Node { next: first, prev: last, .. } = self.nodes[ss];
             if first as usize != ss {
-                self.links[cs] = [first, last];
-                self.links[first as usize][1] = cs as u32;
-                self.links[last as usize][0] = cs as u32;
+                self.nodes[cs].next = first;
+                self.nodes[cs].prev = last;
+                self.nodes[first as usize].prev = cs as u32;
+                self.nodes[last as usize].next = cs as u32;
                 self.clear(slot);
-                let mut j = first as usize;
-                while j != cs {
-                    self.entries[j].slot = current as u32;
-                    self.in_ring -= 1;
-                    j = self.links[j][0] as usize;
-                }
             }
         }
     }
@@ -337,6 +371,33 @@ mod tests {
         }
         assert!(times.iter().all(|t| t.is_infinite()));
         assert!(popped > n / 2);
+    }
+
+    /// Of equal times, the event set last comes first (within the ring,
+    /// before any measurement of the rate).
+    #[test]
+    fn of_equal_times_the_event_set_last_comes_first() {
+        let n = 300;
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut cal = Calendar::default();
+        // Distinct times at first, then few, so that most are shared;
+        // `stamp` orders the sets.
+        let mut times: Vec<(f64, usize)> = (0..n).map(|i| (i as f64 / n as f64, 0)).collect();
+        cal.arrange(0.0, times.iter().map(|&(t, _)| Event { t, ..NO_EVENT }));
+        for stamp in 1..=2 * n {
+            let i = rng.random_range(0..n);
+            times[i] = (f64::from(rng.random_range(1..20u32)) / 64.0, stamp);
+            cal.set(i, Event { t: times[i].0, ..NO_EVENT });
+        }
+        let mut popped = 0;
+        while let Some(i) = cal.first() {
+            let (t, stamp) = times[i];
+            assert!(times.iter().all(|&(u, s)| u > t || (u == t && s <= stamp)), "{i} at {t}");
+            times[i] = (f64::INFINITY, 0);
+            cal.set(i, NO_EVENT);
+            popped += 1;
+        }
+        assert_eq!(popped, n);
     }
 
     #[test]
