@@ -119,8 +119,9 @@ impl Calendar {
 
     #[inline]
     fn bucket(&self, t: f64) -> u64 {
-        // Times are never negative; the signed conversion is the cheap one.
-        ((t * self.inv_width) as i64).min(LAST_BUCKET as i64) as u64
+        // Times are never negative; clamped first, the signed conversion is
+        // the cheap one.
+        (t * self.inv_width).min(LAST_BUCKET as f64) as i64 as u64
     }
 
     /// The event of body `i`.
@@ -208,19 +209,21 @@ impl Calendar {
     /// `t` of its event.
     #[inline]
     fn file(&mut self, i: usize, t: f64) {
-        if !t.is_finite() {
+        // Not `is_finite`, which is dearer (times are never negative).
+        if t.is_nan() || t == f64::INFINITY {
             self.nodes[i] = Node { t: -t, next: i as u32, prev: i as u32 };
             return;
         }
         let b = self.bucket(t);
         let (slot, t) = if b <= self.cur {
+            self.near += 1;
             (self.ring + 1, t)
         } else if b < self.end {
+            self.near += 1;
             ((b as usize) & (self.ring - 1), t)
         } else {
             (self.ring, -t)
         };
-        self.near += (t >= 0.0) as usize;
         let s = self.sentinel(slot);
         let first = self.nodes[s].next;
         self.nodes[i] = Node { t, next: first, prev: s as u32 };
