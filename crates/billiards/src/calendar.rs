@@ -137,14 +137,15 @@ impl Calendar {
     pub fn arrange(&mut self, now: f64, events: impl Iterator<Item = Event>) {
         self.tags.clear();
         self.nodes.clear();
-        for e in events {
+        for (i, e) in events.enumerate() {
             self.tags.push(Tag { other: e.other, ver: e.ver, at: e.at, kind: e.kind });
-            self.nodes.push(Node { t: e.t, next: 0, prev: 0 });
+            self.nodes.push(Node { t: e.t, next: i as u32, prev: i as u32 });
         }
         let n = self.tags.len();
         self.check = (n as u64).max(MIN_CHECK);
         self.ring = ((RING_PER_BODY * n as f64) as usize).next_power_of_two();
-        self.nodes.resize(n + self.ring + 2, Node { t: 0.0, next: 0, prev: 0 });
+        let sentinels = n as u32..(n + self.ring + 2) as u32;
+        self.nodes.extend(sentinels.map(|s| Node { t: 0.0, next: s, prev: s }));
         if self.inv_width == 0.0 {
             let mut ahead: Vec<f64> =
                 self.nodes[..n].iter().map(|b| b.t - now).filter(|t| t.is_finite()).collect();
@@ -165,8 +166,9 @@ impl Calendar {
 
     /// Files every event afresh into empty buckets, serving from `now`.
     fn refile(&mut self, now: f64) {
-        for slot in 0..self.ring + 2 {
-            self.clear(slot);
+        // Taken out of their lists, the bodies leave every list empty.
+        for i in 0..self.tags.len() {
+            self.unlink(i);
         }
         self.near = 0;
         self.cur = self.bucket(now);
@@ -195,14 +197,19 @@ impl Calendar {
     /// Gives body `i` the event `e`.
     #[inline(always)]
     pub fn set(&mut self, i: usize, e: Event) {
-        // Out of the list holding it (a body without an event is linked to
-        // itself), then filed afresh.
-        let Node { t, next, prev } = self.nodes[i];
-        self.nodes[prev as usize].next = next;
-        self.nodes[next as usize].prev = prev;
-        self.near -= (t >= 0.0) as usize;
+        self.near -= (self.nodes[i].t >= 0.0) as usize;
+        self.unlink(i);
         self.tags[i] = Tag { other: e.other, ver: e.ver, at: e.at, kind: e.kind };
         self.file(i, e.t);
+    }
+
+    /// Takes body `i` out of the list holding it (a body without an event
+    /// is linked to itself), leaving its own links as they were.
+    #[inline]
+    fn unlink(&mut self, i: usize) {
+        let Node { next, prev, .. } = self.nodes[i];
+        self.nodes[prev as usize].next = next;
+        self.nodes[next as usize].prev = prev;
     }
 
     /// Files body `i`, in no list and not counted as near, with the time
