@@ -216,6 +216,7 @@ impl Calendar {
     /// `t` of its event.
     #[inline]
     fn file(&mut self, i: usize, t: f64) {
+        debug_assert!(t >= 0.0 || t.is_nan(), "a negative time");
         // Not `is_finite`, which is dearer (times are never negative).
         if t.is_nan() || t == f64::INFINITY {
             self.nodes[i] = Node { t: -t, next: i as u32, prev: i as u32 };
