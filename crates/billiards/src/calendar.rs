@@ -8,10 +8,9 @@
 //! bodies, with a sentinel node of its own (a body without an event is
 //! linked to itself), so changing a body's event unlinks it and links it
 //! elsewhere in constant time and without a branch; only the bucket being
-//! served is searched for its earliest event, and it holds a handful. A
-//! node keeps its body's event time next to its links, so the search reads
-//! one array. The width is chosen from the events themselves whenever the
-//! calendar is refilled (`arrange`).
+//! served is searched for its earliest event, and it holds a handful. The
+//! width is chosen from the events themselves whenever the calendar is
+//! refilled (`arrange`).
 
 /// Mean number of events per bucket the width is chosen for.
 const EVENTS_PER_BUCKET: f64 = 4.0;
@@ -43,17 +42,7 @@ pub(crate) struct Event {
     pub kind: u8,
 }
 
-/// A list node: a body, with the time of its event, or a sentinel.
-#[derive(Clone, Copy, Debug)]
-struct Node {
-    /// Time of the body's event, negated unless it is filed near: in the
-    /// ring or the bucket being served (see [`time`]).
-    t: f64,
-    next: u32,
-    prev: u32,
-}
-
-/// The time of an event from the one its node keeps (times are never
+/// The time of an event from the one the calendar keeps (times are never
 /// negative; a zero filed near keeps its sign).
 #[inline]
 fn time(t: f64) -> f64 {
@@ -72,10 +61,14 @@ struct Tag {
 /// One event per body, in buckets of time (see the module docs).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Calendar {
+    /// Time of each body's event, negated unless it is filed near: in the
+    /// ring or the bucket being served (see [`time`]).
+    times: Vec<f64>,
     tags: Vec<Tag>,
-    /// The bodies, then the sentinels of the ring buckets, of the overflow
-    /// list and of the bucket being served.
-    nodes: Vec<Node>,
+    /// (next, previous) of every node: the bodies, then the sentinels of
+    /// the ring buckets, of the overflow list and of the bucket being
+    /// served.
+    links: Vec<[u32; 2]>,
     /// Ring slots (a power of two).
     ring: usize,
     /// Buckets per unit time.
@@ -107,14 +100,13 @@ impl Calendar {
     #[inline]
     fn clear(&mut self, slot: usize) {
         let s = self.sentinel(slot);
-        let node = &mut self.nodes[s];
-        (node.next, node.prev) = (s as u32, s as u32);
+        self.links[s] = [s as u32; 2];
     }
 
     /// First node of list `slot` (its sentinel if empty).
     #[inline]
     fn front(&self, slot: usize) -> usize {
-        self.nodes[self.sentinel(slot)].next as usize
+        self.links[self.sentinel(slot)][0] as usize
     }
 
     #[inline]
@@ -128,27 +120,26 @@ impl Calendar {
     #[inline]
     pub fn event(&self, i: usize) -> Event {
         let Tag { other, ver, at, kind } = self.tags[i];
-        Event { t: time(self.nodes[i].t), other, ver, at, kind }
+        Event { t: time(self.times[i]), other, ver, at, kind }
     }
 
     /// Refills the calendar with the events `events` (one per body, at or
     /// after `now`). The bucket width is the one last measured, or at the
     /// first filling an estimate from the earliest tenth of the events.
     pub fn arrange(&mut self, now: f64, events: impl Iterator<Item = Event>) {
+        self.times.clear();
         self.tags.clear();
-        self.nodes.clear();
-        for (i, e) in events.enumerate() {
+        for e in events {
+            self.times.push(e.t);
             self.tags.push(Tag { other: e.other, ver: e.ver, at: e.at, kind: e.kind });
-            self.nodes.push(Node { t: e.t, next: i as u32, prev: i as u32 });
         }
         let n = self.tags.len();
         self.check = (n as u64).max(MIN_CHECK);
         self.ring = ((RING_PER_BODY * n as f64) as usize).next_power_of_two();
-        let sentinels = n as u32..(n + self.ring + 2) as u32;
-        self.nodes.extend(sentinels.map(|s| Node { t: 0.0, next: s, prev: s }));
+        self.links.clear();
+        self.links.extend((0..(n + self.ring + 2) as u32).map(|k| [k; 2]));
         if self.inv_width == 0.0 {
-            let mut ahead: Vec<f64> =
-                self.nodes[..n].iter().map(|b| b.t - now).filter(|t| t.is_finite()).collect();
+            let mut ahead: Vec<f64> = self.times.iter().map(|t| t - now).filter(|t| t.is_finite()).collect();
             let rate = if ahead.is_empty() {
                 0.0
             } else {
@@ -174,7 +165,7 @@ impl Calendar {
         self.cur = self.bucket(now);
         self.end = self.cur + self.ring as u64;
         for i in 0..self.tags.len() {
-            self.file(i, time(self.nodes[i].t));
+            self.file(i, time(self.times[i]));
         }
     }
 
@@ -197,7 +188,7 @@ impl Calendar {
     /// Gives body `i` the event `e`.
     #[inline(always)]
     pub fn set(&mut self, i: usize, e: Event) {
-        self.near -= (self.nodes[i].t >= 0.0) as usize;
+        self.near -= (self.times[i] >= 0.0) as usize;
         self.unlink(i);
         self.tags[i] = Tag { other: e.other, ver: e.ver, at: e.at, kind: e.kind };
         self.file(i, e.t);
@@ -207,9 +198,9 @@ impl Calendar {
     /// is linked to itself), leaving its own links as they were.
     #[inline]
     fn unlink(&mut self, i: usize) {
-        let Node { next, prev, .. } = self.nodes[i];
-        self.nodes[prev as usize].next = next;
-        self.nodes[next as usize].prev = prev;
+        let [next, prev] = self.links[i];
+        self.links[prev as usize][0] = next;
+        self.links[next as usize][1] = prev;
     }
 
     /// Files body `i`, in no list and not counted as near, with the time
@@ -219,7 +210,8 @@ impl Calendar {
         debug_assert!(t >= 0.0 || t.is_nan(), "a negative time");
         // Not `is_finite`, which is dearer (times are never negative).
         if t.is_nan() || t == f64::INFINITY {
-            self.nodes[i] = Node { t: -t, next: i as u32, prev: i as u32 };
+            self.times[i] = -t;
+            self.links[i] = [i as u32; 2];
             return;
         }
         let b = self.bucket(t);
@@ -232,11 +224,12 @@ impl Calendar {
         } else {
             (self.ring, -t)
         };
+        self.times[i] = t;
         let s = self.sentinel(slot);
-        let first = self.nodes[s].next;
-        self.nodes[i] = Node { t, next: first, prev: s as u32 };
-        self.nodes[first as usize].prev = i as u32;
-        self.nodes[s].next = i as u32;
+        let first = self.links[s][0];
+        self.links[i] = [first, s as u32];
+        self.links[first as usize][1] = i as u32;
+        self.links[s][0] = i as u32;
     }
 
     /// The body with the earliest event (of equal times, the one filed
@@ -255,19 +248,18 @@ impl Calendar {
     #[inline]
     fn earliest(&mut self) -> Option<usize> {
         let cs = self.sentinel(self.ring + 1);
-        let mut j = self.nodes[cs].next as usize;
+        let mut j = self.links[cs][0] as usize;
         if j == cs {
             return None;
         }
         // The earliest by a select, not a branch (as good as random).
-        let Node { t: mut best_t, next, .. } = self.nodes[j];
-        let mut best = j;
-        j = next as usize;
+        let (mut best_t, mut best) = (self.times[j], j);
+        j = self.links[j][0] as usize;
         while j != cs {
-            let Node { t, next, .. } = self.nodes[j];
+            let t = self.times[j];
             best = if t < best_t { j } else { best };
             best_t = if t < best_t { t } else { best_t };
-            j = next as usize;
+            j = self.links[j][0] as usize;
         }
         self.last_t = best_t;
         self.since_pops += 1;
@@ -300,8 +292,8 @@ impl Calendar {
                 }
                 let mut b = LAST_BUCKET;
                 while j != os {
-                    b = b.min(self.bucket(time(self.nodes[j].t)));
-                    j = self.nodes[j].next as usize;
+                    b = b.min(self.bucket(time(self.times[j])));
+                    j = self.links[j][0] as usize;
                 }
                 self.cur = b;
                 self.end = b;
@@ -313,20 +305,19 @@ impl Calendar {
                 let mut j = self.front(overflow);
                 self.clear(overflow);
                 while j != os {
-                    let Node { t, next, .. } = self.nodes[j];
-                    self.file(j, time(t));
-                    j = next as usize;
+                    let next = self.links[j][0] as usize;
+                    self.file(j, time(self.times[j]));
+                    j = next;
                 }
             }
             // Serve the bucket: its list becomes the current one.
             let slot = (self.cur as usize) & (self.ring - 1);
             let ss = self.sentinel(slot);
-            let Node { next: first, prev: last, .. } = self.nodes[ss];
+            let [first, last] = self.links[ss];
             if first as usize != ss {
-                self.nodes[cs].next = first;
-                self.nodes[cs].prev = last;
-                self.nodes[first as usize].prev = cs as u32;
-                self.nodes[last as usize].next = cs as u32;
+                self.links[cs] = [first, last];
+                self.links[first as usize][1] = cs as u32;
+                self.links[last as usize][0] = cs as u32;
                 self.clear(slot);
             }
         }
