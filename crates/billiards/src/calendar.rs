@@ -117,7 +117,7 @@ impl Calendar {
     }
 
     /// The event of body `i`.
-    #[inline]
+    #[cfg(test)]
     pub fn event(&self, i: usize) -> Event {
         let Tag { other, ver, at, kind } = self.tags[i];
         Event { t: time(self.times[i]), other, ver, at, kind }
@@ -233,20 +233,21 @@ impl Calendar {
     }
 
     /// The body with the earliest event (of equal times, the one filed
-    /// last), or `None` when no body has an event.
+    /// last) and that event, or `None` when no body has an event.
     #[inline]
-    pub fn first(&mut self) -> Option<usize> {
+    pub fn first(&mut self) -> Option<(usize, Event)> {
         if self.since_pops < self.check
-            && let Some(i) = self.earliest()
+            && let Some(first) = self.earliest()
         {
-            return Some(i);
+            return Some(first);
         }
         self.first_after_bucket()
     }
 
-    /// The body with the earliest event in the bucket being served, if any.
+    /// The body with the earliest event in the bucket being served, and
+    /// the event, if any.
     #[inline]
-    fn earliest(&mut self) -> Option<usize> {
+    fn earliest(&mut self) -> Option<(usize, Event)> {
         let cs = self.sentinel(self.ring + 1);
         let mut j = self.links[cs][0] as usize;
         if j == cs {
@@ -263,21 +264,22 @@ impl Calendar {
         }
         self.last_t = best_t;
         self.since_pops += 1;
-        Some(best)
+        let Tag { other, ver, at, kind } = self.tags[best];
+        Some((best, Event { t: best_t, other, ver, at, kind }))
     }
 
     /// [`Calendar::first`] when the rate is due to be measured or the
     /// bucket being served is empty.
     #[inline(never)]
-    fn first_after_bucket(&mut self) -> Option<usize> {
+    fn first_after_bucket(&mut self) -> Option<(usize, Event)> {
         if self.since_pops >= self.check {
             self.retune();
         }
         let (overflow, current) = (self.ring, self.ring + 1);
         let cs = self.sentinel(current);
         loop {
-            if let Some(i) = self.earliest() {
-                return Some(i);
+            if let Some(first) = self.earliest() {
+                return Some(first);
             }
             let os = self.sentinel(overflow);
             // The bucket being served is empty: the near events are the
@@ -355,8 +357,8 @@ mod tests {
         }
         let mut now = 0.0;
         let mut popped = 0;
-        while let Some(i) = cal.first() {
-            let t = cal.event(i).t;
+        while let Some((i, e)) = cal.first() {
+            let t = e.t;
             assert!(t >= now, "{t} after {now}");
             assert_eq!(t, times[i]);
             now = t;
@@ -392,7 +394,7 @@ mod tests {
             cal.set(i, Event { t: times[i].0, ..NO_EVENT });
         }
         let mut popped = 0;
-        while let Some(i) = cal.first() {
+        while let Some((i, _)) = cal.first() {
             let (t, stamp) = times[i];
             assert!(times.iter().all(|&(u, s)| u > t || (u == t && s <= stamp)), "{i} at {t}");
             times[i] = (f64::INFINITY, 0);
@@ -408,6 +410,6 @@ mod tests {
         cal.arrange(0.0, [NO_EVENT; 3].into_iter());
         assert_eq!(cal.first(), None);
         cal.set(1, Event { t: 5.0, ..NO_EVENT });
-        assert_eq!(cal.first(), Some(1));
+        assert_eq!(cal.first().map(|(i, _)| i), Some(1));
     }
 }

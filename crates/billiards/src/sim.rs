@@ -879,10 +879,9 @@ impl Simulation {
     fn run_until(&mut self, target: u64) -> Result<u64, BilliardsError> {
         let start = self.collisions;
         while self.collisions < target {
-            let Some(i) = self.cal.first() else {
+            let Some((i, e)) = self.cal.first() else {
                 break;
             };
-            let e = self.cal.event(i);
             self.now = e.t;
             match e.kind {
                 K_PAIR => {
