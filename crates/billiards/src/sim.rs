@@ -712,12 +712,12 @@ impl Simulation {
     }
 
     /// Body `i`'s next event.
-    fn next_event(&mut self, i: usize) -> Event {
+    fn next_event(&self, i: usize) -> Event {
         self.next_event_from(i, 0)
     }
 
     /// Body `i`'s next event over its neighbours from entry `from` on.
-    fn next_event_from(&mut self, i: usize, from: usize) -> Event {
+    fn next_event_from(&self, i: usize, from: usize) -> Event {
         if self.equal_sizes {
             self.next_event_sized::<true>(i, from)
         } else {
@@ -728,7 +728,7 @@ impl Simulation {
     /// [`Simulation::next_event`], with `EQUAL` if every size factor is 1
     /// (the contact distance is then the same for every pair, and its
     /// terms are computed once).
-    fn next_event_sized<const EQUAL: bool>(&mut self, i: usize, from: usize) -> Event {
+    fn next_event_sized<const EQUAL: bool>(&self, i: usize, from: usize) -> Event {
         let now = self.now;
         let bi = self.bodies[i];
         let r_now = self.r0 + self.g * now;
