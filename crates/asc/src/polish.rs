@@ -28,7 +28,7 @@
 //! packing) is polished like any other.
 
 use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE};
-use densest_shapes::{Arc, Edge, Shape, Vec2};
+use densest_shapes::{Arc, Edge, Motion, Shape, Vec2};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
 use nalgebra::Matrix2;
 
@@ -151,16 +151,8 @@ enum Contact {
 #[derive(Clone, Copy, Debug)]
 struct Pair {
     index: [usize; 2],
-    d: Vec2,
-    rot: [(f64, f64); 2],
-}
-
-fn rotate((c, s): (f64, f64), v: Vec2) -> Vec2 {
-    Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
-
-fn rotate_back((c, s): (f64, f64), v: Vec2) -> Vec2 {
-    Vec2::new(c * v.x + s * v.y, -s * v.x + c * v.y)
+    /// Where each body's frame sits in the world.
+    place: [Motion; 2],
 }
 
 fn perp(v: Vec2) -> Vec2 {
@@ -168,18 +160,25 @@ fn perp(v: Vec2) -> Vec2 {
 }
 
 impl Pair {
+    /// Particles `index`, the first at the origin and the second at `d`,
+    /// with `(cos, sin)` of their world angles.
+    fn new(index: [usize; 2], d: Vec2, [(c0, s0), (c1, s1)]: [(f64, f64); 2]) -> Pair {
+        let place =
+            [Motion { offset: Vec2::zeros(), cos: c0, sin: s0 }, Motion { offset: d, cos: c1, sin: s1 }];
+        Pair { index, place }
+    }
+
     fn centre(&self, body: usize) -> Vec2 {
-        if body == 0 { Vec2::zeros() } else { self.d }
+        self.place[body].offset
     }
 
     fn world(&self, m: Material) -> Vec2 {
-        self.centre(m.body) + rotate(self.rot[m.body], m.x)
+        self.place[m.body].apply(m.x)
     }
 
     /// Point of body `from`'s frame expressed in body `to`'s frame.
     fn in_frame(&self, from: usize, to: usize, x: Vec2) -> Vec2 {
-        let w = self.centre(from) + rotate(self.rot[from], x);
-        rotate_back(self.rot[to], w - self.centre(to))
+        self.place[to].apply_inverse(self.place[from].apply(x))
     }
 
     fn arc_to_frame(&self, from: usize, to: usize, a: &Arc) -> Arc {
@@ -216,7 +215,7 @@ impl Layout {
 /// Adds to `grad` the derivative of `u · w(m)` with respect to the unknowns.
 fn add_velocity(grad: &mut [f64], layout: &Layout, pair: &Pair, m: Material, u: Vec2, sign: f64) {
     let k = pair.index[m.body];
-    let o = rotate(pair.rot[m.body], m.x);
+    let o = pair.place[m.body].rotate(m.x);
     let c = pair.centre(m.body);
     let t = layout.translation(k);
     grad[t] += sign * u.x;
@@ -234,7 +233,7 @@ impl Contact {
         grad.iter_mut().for_each(|g| *g = 0.0);
         match *self {
             Contact::Plane { owner, normal, q, p, offset } => {
-                let n = rotate(pair.rot[owner], normal);
+                let n = pair.place[owner].rotate(normal);
                 let v = pair.world(p) - pair.world(q);
                 add_velocity(grad, layout, pair, p, n, 1.0);
                 add_velocity(grad, layout, pair, q, n, -1.0);
@@ -273,7 +272,7 @@ fn spike_side(
     if side.abs() > below {
         return Some(if side > 0.0 { u } else { -u });
     }
-    let turn = |t: Vec2| rotate_back(pair.rot[to], rotate(pair.rot[body], t));
+    let turn = |t: Vec2| pair.place[to].rotate_back(pair.place[body].rotate(t));
     let sides = features.leaving[k].iter().map(|&t| u.dot(&turn(t)));
     let (pos, neg) = sides.fold((false, false), |(a, b), s| (a || s > 1e-9, b || s < -1e-9));
     match (pos, neg) {
@@ -449,8 +448,8 @@ pub fn polish(
         let mut found = Vec::new();
         near.for_each_pair(|i, j, pose| {
             let ri = near.rotation(i);
-            let d = rotate(ri, pose.offset);
-            let pair = Pair { index: [i, j], d, rot: [ri, near.rotation(j)] };
+            let d = Motion { offset: Vec2::zeros(), cos: ri.0, sin: ri.1 }.rotate(pose.offset);
+            let pair = Pair::new([i, j], d, [ri, near.rotation(j)]);
             found.clear();
             pair_contacts(&features, &pair, cutoff, below, &mut found);
             contacts.extend(found.iter().map(|&c| (pair, c)));

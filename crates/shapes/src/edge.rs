@@ -111,6 +111,13 @@ impl Arc {
         self.radius * self.sweep.abs()
     }
 
+    /// Unit tangent at the point `p` of the arc, in the direction of travel.
+    fn tangent_at(&self, p: Vec2) -> Vec2 {
+        let r = (p - self.center) / self.radius;
+        let t = Vec2::new(-r.y, r.x);
+        if self.ccw { t } else { -t }
+    }
+
     /// Point at the middle of the arc.
     pub fn midpoint(&self) -> Vec2 {
         let u0 = self.from - self.center;
@@ -218,6 +225,22 @@ impl Edge {
         match self {
             Edge::Segment(s) | Edge::Spike(s) => point_segment_distance(p, s.from, s.to),
             Edge::Arc(a) => point_arc_distance(p, a),
+        }
+    }
+
+    /// Unit tangent at the start, in the direction of travel.
+    pub fn tangent_at_start(&self) -> Vec2 {
+        match self {
+            Edge::Segment(s) | Edge::Spike(s) => (s.to - s.from).normalize(),
+            Edge::Arc(a) => a.tangent_at(a.from),
+        }
+    }
+
+    /// Unit tangent at the end, in the direction of travel.
+    pub fn tangent_at_end(&self) -> Vec2 {
+        match self {
+            Edge::Segment(s) | Edge::Spike(s) => (s.to - s.from).normalize(),
+            Edge::Arc(a) => a.tangent_at(a.to),
         }
     }
 

@@ -2,7 +2,7 @@
 //!
 //! These are the careful, allocation-free but not speed-critical routines used
 //! to validate boundaries and to measure gaps between particles. The overlap
-//! predicate has its own tolerance-aware crossing tests in [`crate::overlap`].
+//! predicate has its own tolerance-aware crossing tests (`overlap::crossing`).
 
 use crate::edge::{Arc, Edge, Vec2, cross, point_segment_distance};
 use smallvec::SmallVec;

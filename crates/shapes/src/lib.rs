@@ -9,27 +9,34 @@
 //!
 //! The shape families of the design notes are functions in [`families`];
 //! [`overlaps`] is the overlap predicate, exact up to the stated
-//! [`CONTACT_TOLERANCE`].
+//! [`CONTACT_TOLERANCE`], for one shape placed in the other's frame by a
+//! [`Pose`] (a [`Motion`], the crate's one rigid-motion type).
+//!
+//! Modules, bottom up: `edge`, `motion`, `intersect` and `region` (point in
+//! shape) are the geometry; `outline` checks a boundary and `properties`
+//! computes what it is; `overlap` is the overlap test as a tree of
+//! primitives and proofs; `shape` builds a [`Shape`] from those in one
+//! pass; `predicate` and `families` are on top.
 //!
 //! This crate does geometry only: no randomness, threads or files.
 
-mod convex;
-mod convex_arcs;
 pub mod edge;
 mod error;
 pub mod families;
-mod hull;
-mod interior;
 mod intersect;
+mod motion;
+mod outline;
 mod overlap;
-mod placed;
+mod predicate;
+mod properties;
+mod region;
 mod shape;
-mod spiked;
-mod star;
 
-pub use convex::ConvexPolygon;
 pub use edge::{Arc, Edge, Segment, Vec2};
 pub use error::ShapeError;
 pub use intersect::edge_distance;
-pub use overlap::{CONTACT_TOLERANCE, Pose, gap, overlaps, overlaps_within};
-pub use shape::{CLOSURE_TOLERANCE, Collider, Shape};
+pub use motion::{Motion, Pose};
+pub use outline::CLOSURE_TOLERANCE;
+pub use overlap::{CONTACT_TOLERANCE, Collider, ConvexPolygon};
+pub use predicate::{gap, overlaps, overlaps_within};
+pub use shape::Shape;

@@ -15,8 +15,8 @@
 //! vertices are kept in fixed arrays, centrally symmetric ones (the octagon,
 //! the fat cross's octagon) by half.
 
-use crate::convex::Motion;
 use crate::edge::{Edge, Vec2, cross};
+use crate::motion::Motion;
 
 /// A convex region containing a shape.
 #[derive(Clone, Debug)]
@@ -257,13 +257,13 @@ fn apart_from(a: &impl Support, b: &Hull, m: &Motion, tol: f64) -> bool {
 #[inline(always)]
 fn apart(a: &impl Support, b: &impl Support, m: &Motion, tol: f64) -> bool {
     // On a's direction n: b's points sit at n·(R v + t) = (Rᵀn)·v + n·t.
-    let (n, h) = a.facing(m.t);
-    let gap_a = b.lowest(m.rotate_back(n)) + n.dot(&m.t) - h;
+    let (n, h) = a.facing(m.offset);
+    let gap_a = b.lowest(m.rotate_back(n)) + n.dot(&m.offset) - h;
     // On b's direction n (b's frame), turned into a's frame: a's points sit
     // at (R n)·(p − t).
-    let (n, h) = b.facing(m.inverse().t);
+    let (n, h) = b.facing(m.inverse().offset);
     let w = m.rotate(n);
-    let gap_b = a.lowest(w) - w.dot(&m.t) - h;
+    let gap_b = a.lowest(w) - w.dot(&m.offset) - h;
     // One branch for both (the first alone would mispredict as often).
     (gap_a >= tol) | (gap_b >= tol)
 }
@@ -306,7 +306,7 @@ fn push_turning_left(chain: &mut Vec<Vec2>, p: Vec2, keep: usize) {
 mod tests {
     use super::*;
     use crate::families::{curved_triangle, fat_cross, moon, regular_polygon};
-    use crate::shape::point_along;
+    use crate::properties::point_along;
 
     impl Hull {
         fn lowest(&self, w: Vec2) -> f64 {
@@ -393,7 +393,7 @@ mod tests {
         let h = hull_of(&s).unwrap();
         let top = -h.lowest(Vec2::new(0.0, -1.0));
         let bottom = h.lowest(Vec2::new(0.0, 1.0));
-        let at = |dy: f64| Motion { c: -1.0, s: 0.0, t: Vec2::new(0.0, dy) };
+        let at = |dy: f64| Motion { cos: -1.0, sin: 0.0, offset: Vec2::new(0.0, dy) };
         // Rotated by a half turn, b's lowest point is its tip at −top.
         let touching = top - (-top);
         assert!(hulls_apart(&h, &h, &at(touching + 1e-9), 1e-12));
@@ -408,14 +408,14 @@ mod tests {
         let s = moon(-0.5).unwrap();
         let h = hull_of(&s).unwrap();
         let chord = h.lowest(Vec2::new(0.0, 1.0)); // the chord's height
-        let flip = |t: Vec2| Motion { c: -1.0, s: 0.0, t };
+        let flip = |t: Vec2| Motion { cos: -1.0, sin: 0.0, offset: t };
         let below = 2.0 * chord; // b's chord at −chord + dy
         assert!(hulls_apart(&h, &h, &flip(Vec2::new(0.0, below - 1e-9)), 1e-12));
         assert!(!hulls_apart(&h, &h, &flip(Vec2::new(0.0, below + 1e-9)), 1e-12));
         // Side by side, arc to arc: apart with a gap, never when the hulls
         // meet.
         let Hull::Segment(Cap { radius, .. }) = h else { unreachable!() };
-        let same = |x: f64| Motion { c: 1.0, s: 0.0, t: Vec2::new(x, 0.0) };
+        let same = |x: f64| Motion { cos: 1.0, sin: 0.0, offset: Vec2::new(x, 0.0) };
         assert!(hulls_apart(&h, &h, &same(2.4 * radius), 1e-12));
         assert!(!hulls_apart(&h, &h, &same(2.0 * radius * (1.0 - 1e-9)), 1e-12));
     }

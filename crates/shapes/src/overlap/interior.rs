@@ -27,10 +27,9 @@
 //! that passes the circle tests, which the edge-pair search would only
 //! settle at its first proper crossing.
 
-use crate::convex::{Motion, RectStar};
+use super::rect::RectStar;
 use crate::edge::{Edge, Vec2, cross};
-use crate::shape::Shape;
-use crate::star::stars_overlap;
+use crate::motion::Motion;
 
 /// A disk `(centre, radius)`.
 type Disk = (Vec2, f64);
@@ -142,33 +141,17 @@ impl Form {
     }
 }
 
-/// Whether a corner of `b` (placed by `m`) lies deeper than `tol` inside
-/// `a`, or one of `a` inside `b`; either proves overlap. A corner farther
-/// from the other's centroid than its interior reaches (tested in the
-/// corner's own frame) is not moved. Two shapes with stars (which have no
-/// interior) get the proof of [`crate::star`] instead, their centroids `d2`
-/// apart squared.
-#[inline]
-pub(crate) fn corner_inside(a: &Shape, b: &Shape, m: &Motion, tol: f64, d2: f64) -> bool {
-    // |R v + t| = |v − o| with o = −Rᵀt, a's centroid in b's frame.
-    if let Some(ia) = &a.interior {
-        let inv = m.inverse();
-        let r2 = ia.reach * ia.reach;
-        for &v in &b.corners {
-            if (v - inv.t).norm_squared() < r2 && ia.contains_deep(m.apply(v), tol) {
-                return true;
-            }
-        }
-    } else if let (Some(sa), Some(sb)) = (&a.star, &b.star) {
-        return sa.within_reach(sb, d2) && stars_overlap(sa, sb, m, tol);
-    }
-    if let Some(ib) = &b.interior {
-        let inv = m.inverse();
-        let r2 = ib.reach * ib.reach;
-        for &v in &a.corners {
-            if (v - m.t).norm_squared() < r2 && ib.contains_deep(inv.apply(v), tol) {
-                return true;
-            }
+/// Whether one of `corners` (of another shape, placed in this interior's
+/// frame by `m`; `o` is this frame's origin in theirs) lies deeper than
+/// `tol` inside; that proves overlap. A corner farther from `o` than the
+/// interior reaches (tested in the corner's own frame, since
+/// `|R v + t| = |v − o|`) is not moved.
+#[inline(always)]
+pub(crate) fn corner_inside(interior: &Interior, corners: &[Vec2], m: &Motion, o: Vec2, tol: f64) -> bool {
+    let r2 = interior.reach * interior.reach;
+    for &v in corners {
+        if (v - o).norm_squared() < r2 && interior.contains_deep(m.apply(v), tol) {
+            return true;
         }
     }
     false
@@ -190,7 +173,7 @@ mod tests {
             moon(-0.5).unwrap(),
             moon(-0.9).unwrap(),
         ] {
-            let interior = Interior::new(shape.boundary(), shape.rect_star.as_ref())
+            let interior = Interior::new(shape.boundary(), shape.body.rect_star.as_ref())
                 .unwrap_or_else(|| panic!("{}", shape.label()));
             let r = shape.circumradius();
             let n = 200;
@@ -212,9 +195,9 @@ mod tests {
         }
         // Spiked shapes do not use theirs (see `Shape`); round convex shapes
         // and gibbous moons have none.
-        assert!(curved_triangle(-1.0).unwrap().interior.is_none());
+        assert!(curved_triangle(-1.0).unwrap().body.interior.is_none());
         for shape in [curved_triangle(0.3).unwrap(), moon(0.5).unwrap(), moon(0.0).unwrap()] {
-            assert!(shape.interior.is_none(), "{}", shape.label());
+            assert!(shape.body.interior.is_none(), "{}", shape.label());
         }
     }
 }

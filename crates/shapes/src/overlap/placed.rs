@@ -7,8 +7,8 @@
 //! shape's edges are moved into that frame one at a time, each at most once
 //! per test, and only when their bounding circle reaches the first shape.
 
-use crate::convex::Motion;
 use crate::edge::{Edge, Vec2, cross};
+use crate::motion::Motion;
 
 /// One edge ready for crossing tests.
 #[derive(Clone, Copy, Debug)]
@@ -134,7 +134,7 @@ impl Placed {
     /// already moved.
     #[inline(always)]
     pub fn moved(&self, m: &Motion, bound_center: Vec2, box_center: Vec2, box_u: Vec2) -> Placed {
-        let rot = |v: Vec2| Vec2::new(m.c * v.x - m.s * v.y, m.s * v.x + m.c * v.y);
+        let rot = |v: Vec2| Vec2::new(m.cos * v.x - m.sin * v.y, m.sin * v.x + m.cos * v.y);
         let arc = self.arc;
         Placed {
             from: m.apply(self.from),

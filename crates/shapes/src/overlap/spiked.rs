@@ -1,4 +1,4 @@
-//! The edge-pair search of [`crate::overlap`] for two shapes that are a
+//! The edge-pair search of [`super::general`] for two shapes that are a
 //! small body (up to three boundary edges) and up to three spikes (the
 //! spiked curved triangles), by parts.
 //!
@@ -17,13 +17,11 @@
 //! leaves six spike pairs and up to eighteen spike and body pairs of the
 //! general search's thirty-six.
 
-use crate::convex::Motion;
+use super::crossing::{Crossing, crossing, segment_arc, segment_segment};
+use super::placed::Placed;
+use super::solid::{Solid, containment, vertex_contact_overlaps};
 use crate::edge::{Edge, Segment, Vec2};
-use crate::overlap::{
-    Crossing, containment, crossing, segment_arc, segment_segment, vertex_contact_overlaps,
-};
-use crate::placed::Placed;
-use crate::shape::Shape;
+use crate::motion::Motion;
 
 /// A shape of one to three boundary edges and one to three spikes, each
 /// list's last repeated to fill its array (which changes no outcome).
@@ -108,17 +106,17 @@ fn crosses(
     false
 }
 
-/// The decision of [`crate::overlap::general_overlap`] for `b` placed by `m`
+/// The decision of [`super::general_overlap`] for `b` placed by `m`
 /// against `a`, both of the form.
 #[inline(never)]
-pub(crate) fn spiked_overlap(a: &Shape, b: &Shape, sa: &Spiked, sb: &Spiked, m: &Motion, tol: f64) -> bool {
-    let t = m.t;
+pub(crate) fn spiked_overlap(a: &Solid, b: &Solid, sa: &Spiked, sb: &Spiked, m: &Motion, tol: f64) -> bool {
+    let t = m.offset;
     let bodies = sa.body_reach + sb.body_reach + 4.0 * tol;
     let apart = t.norm_squared() > bodies * bodies;
     let mut near_end = false;
     // a's centroid in b's frame.
     let o = m.rotate_back(-t);
-    let ra = a.circumradius() + tol;
+    let ra = a.circumradius + tol;
     // b's spikes against a's spikes and body, in a's frame.
     for s in &sb.spikes {
         let rb = s.bound_radius + tol;
@@ -182,7 +180,8 @@ pub(crate) fn spiked_overlap(a: &Shape, b: &Shape, sa: &Spiked, sb: &Spiked, m: 
 mod tests {
     use super::*;
     use crate::families::curved_triangle;
-    use crate::overlap::{CONTACT_TOLERANCE, edge_pairs_overlap};
+    use crate::overlap::CONTACT_TOLERANCE;
+    use crate::overlap::general::edge_pairs_overlap;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
@@ -191,14 +190,15 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         for (ka, kb) in [(-1.0, -1.0), (-0.8, -5.0), (-5.0, -1.0)] {
             let (a, b) = (curved_triangle(ka).unwrap(), curved_triangle(kb).unwrap());
-            let (sa, sb) = (a.spiked.as_ref().unwrap(), b.spiked.as_ref().unwrap());
-            let reach = a.circumradius() + b.circumradius();
-            let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
+            let (sa, sb) = (a.body.spiked.as_ref().unwrap(), b.body.spiked.as_ref().unwrap());
+            let (a, b) = (&a.body.solid, &b.body.solid);
+            let reach = a.circumradius + b.circumradius;
+            let tol = CONTACT_TOLERANCE * a.circumradius.max(b.circumradius);
             let mut overlapping = 0;
             for _ in 0..20_000 {
                 let m = Motion::random_within(&mut rng, reach);
-                let outcome = spiked_overlap(&a, &b, sa, sb, &m, tol);
-                assert_eq!(outcome, edge_pairs_overlap(&a, &b, &m, tol), "k={ka}, {kb}: {m:?}");
+                let outcome = spiked_overlap(a, b, sa, sb, &m, tol);
+                assert_eq!(outcome, edge_pairs_overlap(a, b, &m, tol), "k={ka}, {kb}: {m:?}");
                 overlapping += outcome as usize;
             }
             assert!(overlapping > 1000, "k={ka}, {kb}: {overlapping} overlap");

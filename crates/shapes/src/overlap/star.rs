@@ -17,9 +17,9 @@
 //! circles' reach) this settles 718 of the 728 overlapping ones, which the
 //! edge-pair search settles only at its first proper crossing.
 
-use crate::convex::Motion;
 use crate::edge::{Edge, Segment, Vec2, cross};
 use crate::intersect::edge_distance;
+use crate::motion::Motion;
 
 /// How far short of the spike's base (a fraction of the base's distance)
 /// the core ends: the body may narrow to nothing there (a cusp).
@@ -112,7 +112,7 @@ impl Star {
 /// out prove no overlap that these five do not.)
 #[inline(never)]
 pub(crate) fn stars_overlap(a: &Star, b: &Star, m: &Motion, tol: f64) -> bool {
-    let t = m.t;
+    let t = m.offset;
     // Deeper than twice the tolerance, so that rounding where the lines
     // meet cannot matter.
     if 2.0 * tol >= a.depth.min(b.depth) {
@@ -168,19 +168,20 @@ fn rays_overlap(ra: &Ray, rb: &Ray, w: Vec2, t: Vec2, tol: f64) -> bool {
 mod tests {
     use super::*;
     use crate::families::{curved_triangle, fat_cross};
-    use crate::overlap::{CONTACT_TOLERANCE, edge_pairs_overlap};
+    use crate::overlap::CONTACT_TOLERANCE;
+    use crate::overlap::general::edge_pairs_overlap;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
     #[test]
     fn spiked_curved_triangles_have_stars_and_others_none() {
         for k in [-0.8, -1.0, -5.0] {
-            let star = curved_triangle(k).unwrap().star.expect("a star");
+            let star = curved_triangle(k).unwrap().body.star.expect("a star");
             assert!(star.depth > 1e-9, "k={k}: depth {}", star.depth);
         }
         for shape in [curved_triangle(-0.3).unwrap(), curved_triangle(0.3).unwrap(), fat_cross(0.3).unwrap()]
         {
-            assert!(shape.star.is_none(), "{}", shape.label());
+            assert!(shape.body.star.is_none(), "{}", shape.label());
         }
     }
 
@@ -189,7 +190,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         for (ka, kb) in [(-1.0, -1.0), (-0.8, -5.0), (-5.0, -5.0)] {
             let (a, b) = (curved_triangle(ka).unwrap(), curved_triangle(kb).unwrap());
-            let (sa, sb) = (a.star.as_ref().unwrap(), b.star.as_ref().unwrap());
+            let (sa, sb) = (a.body.star.as_ref().unwrap(), b.body.star.as_ref().unwrap());
             let reach = a.circumradius() + b.circumradius();
             let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
             let mut proofs = 0;
@@ -197,7 +198,7 @@ mod tests {
                 let m = Motion::random_within(&mut rng, reach);
                 if stars_overlap(sa, sb, &m, tol) {
                     proofs += 1;
-                    assert!(edge_pairs_overlap(&a, &b, &m, tol), "k={ka}, {kb}: {m:?}");
+                    assert!(edge_pairs_overlap(&a.body.solid, &b.body.solid, &m, tol), "k={ka}, {kb}: {m:?}");
                 }
             }
             assert!(proofs > 1000, "k={ka}, {kb}: {proofs} proofs");

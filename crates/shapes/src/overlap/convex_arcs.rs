@@ -14,8 +14,8 @@
 //! within the cone `u·t ≥ floor_a + floor_b − tol` need looking at: the walk
 //! goes through the merged feature ranges of both shapes across that cone.
 
-use crate::convex::Motion;
 use crate::edge::{Edge, Vec2, cross};
+use crate::motion::Motion;
 
 /// One support feature: a point `p` and radius `r` (zero for a vertex),
 /// active for outward normals from `start` (unit) to the next feature's.
@@ -102,7 +102,7 @@ impl ConvexArcs {
         let steps = (32 * k).next_power_of_two();
         let fan = (0..steps)
             .map(|s| {
-                let d = crate::convex::pseudo_angle_direction(4.0 * s as f64 / steps as f64);
+                let d = super::fan::pseudo_angle_direction(4.0 * s as f64 / steps as f64);
                 let d = d.normalize();
                 // The feature whose range, measured from its start, holds d.
                 (0..k)
@@ -127,7 +127,7 @@ impl ConvexArcs {
     fn locate(&self, u: Vec2, rot: impl Fn(Vec2) -> Vec2) -> usize {
         let k = self.len();
         let steps = self.fan.len();
-        let mut i = crate::convex::fan_index(u, steps);
+        let mut i = super::fan::fan_index(u, steps);
         i = self.fan[i] as usize;
         // Back while u is before the start, forward while past the end.
         for _ in 0..k {
@@ -146,7 +146,7 @@ impl ConvexArcs {
 /// Whether the convex shapes `a` and `b` (placed by `m`) overlap by more
 /// than `tol`.
 pub(crate) fn convex_arcs_overlap(a: &ConvexArcs, b: &ConvexArcs, m: &Motion, tol: f64) -> bool {
-    let t = m.t;
+    let t = m.offset;
     let d = t.norm();
     if d == 0.0 {
         return true;
@@ -168,7 +168,7 @@ pub(crate) fn convex_arcs_overlap(a: &ConvexArcs, b: &ConvexArcs, m: &Motion, to
         (dir, None, ka + kb + 2)
     };
     let mut i = a.locate(lo, |v| v);
-    let mut j = b.locate(-Vec2::new(m.c * lo.x + m.s * lo.y, -m.s * lo.x + m.c * lo.y), |v| v);
+    let mut j = b.locate(-Vec2::new(m.cos * lo.x + m.sin * lo.y, -m.sin * lo.x + m.cos * lo.y), |v| v);
     loop {
         let fa = &a.features[i];
         let fb = &b.features[j];
@@ -207,10 +207,10 @@ pub(crate) fn convex_arcs_overlap(a: &ConvexArcs, b: &ConvexArcs, m: &Motion, to
 
 #[cfg(test)]
 mod tests {
-    use crate::convex::Motion;
     use crate::edge::Vec2;
     use crate::families::{INV_SQRT3, curved_triangle, regular_polygon};
-    use crate::overlap::general_overlap;
+    use crate::motion::Motion;
+    use crate::overlap::general::edge_pairs_overlap;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -224,13 +224,13 @@ mod tests {
         let tol = 1e-12;
         for a in &shapes {
             for b in &shapes {
-                let (x, y) = (a.convex_arcs.as_ref().unwrap(), b.convex_arcs.as_ref().unwrap());
+                let (x, y) = (a.body.convex_arcs.as_ref().unwrap(), b.body.convex_arcs.as_ref().unwrap());
                 for k in 0..4000 {
                     let (s, c) = (std::f64::consts::TAU * rng.random::<f64>()).sin_cos();
                     let phi = std::f64::consts::TAU * rng.random::<f64>();
                     let dir = Vec2::new(phi.cos(), phi.sin());
                     let reach = a.circumradius() + b.circumradius();
-                    let at = |r: f64| Motion { c, s, t: dir * r };
+                    let at = |r: f64| Motion { cos: c, sin: s, offset: dir * r };
                     let r = if k % 2 == 0 {
                         reach * rng.random::<f64>()
                     } else {
@@ -238,14 +238,18 @@ mod tests {
                         let (mut lo, mut hi) = (0.0, reach);
                         for _ in 0..60 {
                             let mid = 0.5 * (lo + hi);
-                            if general_overlap(a, b, &at(mid), tol) { lo = mid } else { hi = mid }
+                            if edge_pairs_overlap(&a.body.solid, &b.body.solid, &at(mid), tol) {
+                                lo = mid
+                            } else {
+                                hi = mid
+                            }
                         }
                         hi * (1.0 + if k % 4 == 1 { 1e-9 } else { -1e-9 })
                     };
                     let m = at(r);
                     assert_eq!(
                         super::convex_arcs_overlap(x, y, &m, tol),
-                        general_overlap(a, b, &m, tol),
+                        edge_pairs_overlap(&a.body.solid, &b.body.solid, &m, tol),
                         "{} / {}: r = {r}, angle = {}",
                         a.label(),
                         b.label(),
