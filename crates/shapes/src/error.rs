@@ -105,4 +105,56 @@ pub enum ShapeError {
         /// Allowed range, in words.
         range: &'static str,
     },
+    /// More boundary edges than [`crate::MAX_EDGES`].
+    #[error("the boundary has {count} edges; at most {limit} are allowed")]
+    TooManyEdges {
+        /// Edges given.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// More spikes than [`crate::MAX_SPIKES`].
+    #[error("the shape has {count} spikes; at most {limit} are allowed")]
+    TooManySpikes {
+        /// Spikes given.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// A derived property (area, centroid, circumradius, ...) came out NaN
+    /// or infinite: the coordinates are too large for double precision.
+    #[error("the shape's {property} is {value}, not a finite number (are the coordinates too large?)")]
+    NonFiniteProperty {
+        /// Which property.
+        property: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The shape spans more scales than the contact tolerance can serve.
+    #[error(
+        "circumradius / smallest edge = {circumradius} / {smallest_edge} > {limit:e}: the contact tolerance \
+         (a fraction of the circumradius) would be meaningless at the scale of the smallest edge"
+    )]
+    ScaleSpread {
+        /// The circumradius.
+        circumradius: f64,
+        /// Length of the shortest edge or spike.
+        smallest_edge: f64,
+        /// The largest ratio allowed ([`crate::MAX_SCALE_SPREAD`]).
+        limit: f64,
+    },
+    /// The boundary nearly doubles back on itself, so that its area is lost
+    /// to rounding.
+    #[error(
+        "the shape is too thin: its area {area:e} is less than 1/{limit:e} of the sum of its edges' \
+         area terms ({terms:e}), so rounding decides it"
+    )]
+    AreaLostToRounding {
+        /// The area.
+        area: f64,
+        /// Sum of the absolute values of the edges' area terms.
+        terms: f64,
+        /// The largest ratio of terms to area allowed.
+        limit: f64,
+    },
 }

@@ -4,6 +4,7 @@
 
 use crate::edge::{Arc, Edge, Segment, Vec2, theta_minus_sin};
 use crate::error::ShapeError;
+use crate::outline::MAX_EDGES;
 use crate::shape::Shape;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -20,10 +21,15 @@ fn out_of_range(family: &'static str, param: &'static str, value: f64, range: &'
     ShapeError::ParameterOutOfRange { family, param, value, range }
 }
 
-/// Regular polygon with `n ≥ 3` sides, circumradius 1, a vertex on +y.
+/// The range of [`regular_polygon`]'s `sides`, in words.
+const SIDES_RANGE: &str = "integers 3 ..= 10000 (MAX_EDGES)";
+const _: () = assert!(MAX_EDGES == 10_000, "SIDES_RANGE states MAX_EDGES");
+
+/// Regular polygon with `3 ≤ n ≤` [`crate::MAX_EDGES`] sides, circumradius
+/// 1, a vertex on +y.
 pub fn regular_polygon(n: usize) -> Result<Shape, ShapeError> {
-    if n < 3 {
-        return Err(out_of_range("regular_polygon", "sides", n as f64, "integers >= 3"));
+    if !(3..=MAX_EDGES).contains(&n) {
+        return Err(out_of_range("regular_polygon", "sides", n as f64, SIDES_RANGE));
     }
     let vertices: Vec<Vec2> = (0..n)
         .map(|i| {

@@ -36,7 +36,7 @@ pub use edge::{Arc, Edge, Segment, Vec2};
 pub use error::ShapeError;
 pub use intersect::edge_distance;
 pub use motion::{Motion, Pose};
-pub use outline::CLOSURE_TOLERANCE;
+pub use outline::{CLOSURE_TOLERANCE, MAX_AREA_CONDITION, MAX_EDGES, MAX_SCALE_SPREAD, MAX_SPIKES};
 pub use overlap::{CONTACT_TOLERANCE, Collider, ConvexPolygon};
 pub use predicate::{gap, overlaps, overlaps_within};
 pub use shape::Shape;

@@ -18,6 +18,26 @@ pub const CLOSURE_TOLERANCE: f64 = 1e-9;
 /// one boundary count as touching (rounding error of unit-size geometry).
 pub const DEGENERATE_TOLERANCE: f64 = 1e-12;
 
+/// Most boundary edges a shape may have: every per-shape precomputation is
+/// O(n log n) or linear with a bounded factor, and this keeps a shape's
+/// memory and construction time small (about a tenth of a second).
+pub const MAX_EDGES: usize = 10_000;
+
+/// Most spikes a shape may have (each is checked against every boundary
+/// edge).
+pub const MAX_SPIKES: usize = 1_000;
+
+/// Largest ratio of the circumradius to the shortest edge or spike: the
+/// contact tolerance is a fraction (1e-12) of the circumradius, so beyond
+/// this it would no longer be small next to the smallest features.
+pub const MAX_SCALE_SPREAD: f64 = 1e9;
+
+/// Largest ratio of the sum of the edges' absolute area terms (about a point
+/// of the boundary) to twice the area: beyond it the boundary nearly doubles
+/// back on itself (a crescent thinner than about 1e-6 of its size) and
+/// rounding (about 1e-16 of the terms) reaches 1e-10 of the area.
+pub const MAX_AREA_CONDITION: f64 = 1e6;
+
 /// A checked boundary with its spikes and optional convex pieces, shifted
 /// so that the area centroid is the origin.
 #[derive(Clone, Debug)]
@@ -47,12 +67,19 @@ impl Outline {
         if n < 2 {
             return Err(ShapeError::TooFewEdges(n));
         }
+        if n > MAX_EDGES {
+            return Err(ShapeError::TooManyEdges { count: n, limit: MAX_EDGES });
+        }
+        if spikes.len() > MAX_SPIKES {
+            return Err(ShapeError::TooManySpikes { count: spikes.len(), limit: MAX_SPIKES });
+        }
         check_finite(&boundary)?;
         let size = boundary
             .iter()
             .flat_map(|e| [e.from().norm(), e.to().norm()])
             .fold(0.0f64, f64::max)
             .max(f64::MIN_POSITIVE);
+        finite("largest distance of a vertex from the origin", size)?;
         let tol = CLOSURE_TOLERANCE * size;
         let degenerate = DEGENERATE_TOLERANCE * size;
         for (i, e) in boundary.iter().enumerate() {
@@ -72,11 +99,26 @@ impl Outline {
         check_simple(&boundary, degenerate)?;
         let twice_area: f64 = boundary.iter().map(Edge::twice_area_term).sum();
         let area = 0.5 * twice_area;
+        finite("area", area)?;
         if area <= 0.0 {
             return Err(ShapeError::Clockwise { area });
         }
+        // The terms about a point of the boundary: how much of them the area
+        // keeps does not depend on where the caller put the origin.
+        let corner = boundary[0].from();
+        let local = boundary.iter().map(|e| e.transformed(1.0, 0.0, -corner).twice_area_term());
+        let (terms, local_area) = local.fold((0.0, 0.0), |(t, a), x| (t + x.abs(), a + x));
+        if terms > MAX_AREA_CONDITION * local_area {
+            return Err(ShapeError::AreaLostToRounding {
+                area,
+                terms: 0.5 * terms,
+                limit: MAX_AREA_CONDITION,
+            });
+        }
         let moment: Vec2 = boundary.iter().map(Edge::first_moment_term).sum();
         let centroid = moment / area;
+        finite("centroid", centroid.x)?;
+        finite("centroid", centroid.y)?;
         let shift = |p: Vec2| p - centroid;
         let region = Region::new(boundary.iter().map(|e| e.transformed(1.0, 0.0, -centroid)).collect());
         let spikes: Vec<Segment> =
@@ -89,6 +131,11 @@ impl Outline {
         }
         Ok(Outline { region, spikes, pieces, area, tolerance: tol })
     }
+}
+
+/// `value`, a derived property, if it is finite.
+pub(crate) fn finite(property: &'static str, value: f64) -> Result<f64, ShapeError> {
+    if value.is_finite() { Ok(value) } else { Err(ShapeError::NonFiniteProperty { property, value }) }
 }
 
 fn check_finite(boundary: &[Edge]) -> Result<(), ShapeError> {
@@ -153,47 +200,78 @@ fn with_start(e: &Edge, start: Vec2) -> Edge {
 }
 
 /// Non-adjacent edges must not meet; adjacent ones only at their shared end.
+/// Only pairs whose boxes come within `tol` can fail; they are tested in the
+/// order of a loop over all pairs, so that the pair reported is the first.
 fn check_simple(boundary: &[Edge], tol: f64) -> Result<(), ShapeError> {
     let n = boundary.len();
-    for i in 0..n {
-        for j in i + 1..n {
-            let adjacent_ij = j == i + 1;
-            let adjacent_ji = i == 0 && j == n - 1;
-            let (a, b) = (&boundary[i], &boundary[j]);
-            if !adjacent_ij && !adjacent_ji {
-                if edge_distance(a, b) <= tol {
-                    return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
-                }
-                continue;
-            }
-            if n == 2 {
-                // Two edges share both end points.
-                let ends = [a.from(), a.to()];
-                if folds_back(a, b) {
-                    return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
-                }
-                for p in edge_intersections(a, b) {
-                    if ends.iter().all(|q| (p - q).norm() > tol) {
-                        return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
-                    }
-                }
-                continue;
-            }
-            let shared = if adjacent_ij { a.to() } else { a.from() };
-            let (first, second) = if adjacent_ij { (a, b) } else { (b, a) };
-            if folds_back(first, second) {
+    for (i, j) in pairs_near(boundary, tol) {
+        let adjacent_ij = j == i + 1;
+        let adjacent_ji = i == 0 && j == n - 1;
+        let (a, b) = (&boundary[i], &boundary[j]);
+        if !adjacent_ij && !adjacent_ji {
+            if edge_distance(a, b) <= tol {
                 return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
             }
-            if let Some(p) = second_meeting_point(a, b, shared) {
-                let scale = tol.max(DEGENERATE_TOLERANCE * edge_radius(a).max(edge_radius(b)));
-                let on_both = a.distance_to(p) <= scale && b.distance_to(p) <= scale;
-                if on_both && (p - shared).norm() > scale {
+            continue;
+        }
+        if n == 2 {
+            // Two edges share both end points.
+            let ends = [a.from(), a.to()];
+            if folds_back(a, b) {
+                return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
+            }
+            for p in edge_intersections(a, b) {
+                if ends.iter().all(|q| (p - q).norm() > tol) {
                     return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
                 }
+            }
+            continue;
+        }
+        let shared = if adjacent_ij { a.to() } else { a.from() };
+        let (first, second) = if adjacent_ij { (a, b) } else { (b, a) };
+        if folds_back(first, second) {
+            return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
+        }
+        if let Some(p) = second_meeting_point(a, b, shared) {
+            let scale = tol.max(DEGENERATE_TOLERANCE * edge_radius(a).max(edge_radius(b)));
+            let on_both = a.distance_to(p) <= scale && b.distance_to(p) <= scale;
+            if on_both && (p - shared).norm() > scale {
+                return Err(ShapeError::SelfIntersecting { a: i + 1, b: j + 1 });
             }
         }
     }
     Ok(())
+}
+
+/// The pairs `(i, j)`, `i < j`, of edges whose bounding boxes come within
+/// `tol` of each other (every pair that can meet, adjacent ones among them),
+/// in lexicographic order: a sweep over the boxes sorted by their left side,
+/// O(n log n) plus the pairs found.
+fn pairs_near(boundary: &[Edge], tol: f64) -> Vec<(usize, usize)> {
+    let boxes: Vec<[f64; 4]> = boundary
+        .iter()
+        .map(|e| {
+            let (c, r) = e.bounding_circle();
+            let r = r + 0.5 * tol;
+            [c.x - r, c.x + r, c.y - r, c.y + r]
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..boundary.len()).collect();
+    order.sort_by(|&a, &b| boxes[a][0].total_cmp(&boxes[b][0]));
+    let mut active: Vec<usize> = Vec::new();
+    let mut pairs = Vec::new();
+    for i in order {
+        let [left, _, low, high] = boxes[i];
+        active.retain(|&j| boxes[j][1] >= left);
+        for &j in &active {
+            if boxes[j][2] <= high && low <= boxes[j][3] {
+                pairs.push((i.min(j), i.max(j)));
+            }
+        }
+        active.push(i);
+    }
+    pairs.sort_unstable();
+    pairs
 }
 
 /// Radius of curvature of an edge (zero for straight ones).

@@ -2,7 +2,8 @@
 //! closed form.
 
 use crate::edge::{Edge, Segment, Vec2, cross};
-use crate::outline::Outline;
+use crate::error::ShapeError;
+use crate::outline::{MAX_SCALE_SPREAD, Outline, finite};
 use crate::region::Region;
 use std::f64::consts::PI;
 
@@ -24,8 +25,10 @@ pub(crate) struct Properties {
 }
 
 impl Properties {
-    /// The properties of an outline.
-    pub(crate) fn of(outline: &Outline) -> Properties {
+    /// The properties of an outline, or why they are unusable: not finite,
+    /// or a circumradius more than [`MAX_SCALE_SPREAD`] times the shortest
+    /// edge or spike.
+    pub(crate) fn of(outline: &Outline) -> Result<Properties, ShapeError> {
         let (region, spikes) = (&outline.region, &outline.spikes);
         let boundary = region.boundary();
         let circumradius = boundary
@@ -36,13 +39,26 @@ impl Properties {
             .fold(0.0, f64::max);
         let inradius =
             if region.contains(Vec2::zeros()) { region.boundary_distance(Vec2::zeros()) } else { 0.0 };
-        Properties {
-            perimeter: boundary.iter().map(Edge::length).sum(),
+        let smallest_edge = boundary
+            .iter()
+            .map(Edge::length)
+            .chain(spikes.iter().map(|s| (s.to - s.from).norm()))
+            .fold(f64::INFINITY, f64::min);
+        // (Before the finiteness checks: a circumradius that overflows is
+        // a spread too.)
+        if circumradius > MAX_SCALE_SPREAD * smallest_edge {
+            return Err(ShapeError::ScaleSpread { circumradius, smallest_edge, limit: MAX_SCALE_SPREAD });
+        }
+        let perimeter = finite("perimeter", boundary.iter().map(Edge::length).sum())?;
+        finite("circumradius", circumradius)?;
+        finite("inradius", inradius)?;
+        Ok(Properties {
+            perimeter,
             circumradius,
             inradius,
             convex: spikes.is_empty() && is_convex(boundary),
             centrally_symmetric: is_centrally_symmetric(region, spikes, outline.tolerance),
-        }
+        })
     }
 }
 
@@ -86,12 +102,33 @@ fn is_centrally_symmetric(region: &Region, spikes: &[Segment], tol: f64) -> bool
             return false;
         }
     }
-    region.boundary().iter().all(|e| {
+    let boundary = region.boundary();
+    let n = boundary.len();
+    // The edge the last reflected point landed on: where the next one is
+    // looked for first (for a symmetric boundary, it or a neighbour), so
+    // that the test is linear in the edges unless it fails.
+    let mut last = n / 2;
+    boundary.iter().all(|e| {
         (0..=8).all(|k| {
-            let p = point_along(e, k as f64 / 8.0);
-            region.boundary_distance(-p) <= 10.0 * tol
+            let p = -point_along(e, k as f64 / 8.0);
+            match edge_within(boundary, p, 10.0 * tol, last) {
+                Some(j) => {
+                    last = j;
+                    true
+                }
+                None => false,
+            }
         })
     })
+}
+
+/// An edge of `boundary` within `distance` of `p`, looked for from edge
+/// `start` outward both ways around.
+fn edge_within(boundary: &[Edge], p: Vec2, distance: f64, start: usize) -> Option<usize> {
+    let n = boundary.len();
+    (0..n)
+        .map(|k| if k % 2 == 0 { (start + k / 2) % n } else { (start + n - k.div_ceil(2)) % n })
+        .find(|&j| boundary[j].distance_to(p) <= distance)
 }
 
 /// The point a fraction `t` of the way along an edge.

@@ -100,16 +100,12 @@ fn monotone_pieces(boundary: &[Edge]) -> Vec<MonotonePiece> {
                 let mut pts: Vec<Vec2> = cuts.iter().map(|c| c.1).collect();
                 pts.push(a.to);
                 for p in pts {
-                    let mid = 0.5 * (prev + p);
-                    // side of the piece: the midpoint of the chord lies on the
-                    // same side of the vertical diameter as the piece itself
-                    // (a y-monotone piece never crosses that diameter twice).
-                    let mx = if (mid.x - c.x).abs() > 1e-15 * r {
-                        mid.x - c.x
-                    } else {
-                        (prev.x - c.x) + (p.x - c.x)
-                    };
-                    let side = if mx >= 0.0 { 1.0 } else { -1.0 };
+                    // Side of the piece: a y-monotone piece of a circle
+                    // travelled counter-clockwise rises on the right half
+                    // and falls on the left (clockwise the other way round).
+                    // (Not from its chord's midpoint: a half-circle piece
+                    // from top to bottom has it on the vertical diameter.)
+                    let side = if (p.y > prev.y) == a.ccw { 1.0 } else { -1.0 };
                     out.push(MonotonePiece::Arc { start: prev, end: p, center: c, radius: r, side });
                     prev = p;
                 }

@@ -23,16 +23,19 @@ pub struct Shape {
 }
 
 impl Shape {
-    /// Checks a boundary against the contract (closed, finite, no zero-length
+    /// Checks a boundary against the contract (at most [`crate::MAX_EDGES`]
+    /// edges and [`crate::MAX_SPIKES`] spikes; closed, finite, no zero-length
     /// edge, arcs consistent with their circles, simple, counter-clockwise;
-    /// spikes attached and pointing outward), shifts it so that its area
+    /// spikes attached and pointing outward; finite properties; area not
+    /// lost to rounding; circumradius at most [`crate::MAX_SCALE_SPREAD`]
+    /// times the shortest edge or spike), shifts it so that its area
     /// centroid is the origin and computes its properties.
     pub fn new(
         label: impl Into<String>,
         boundary: Vec<Edge>,
         spikes: Vec<Segment>,
     ) -> Result<Shape, ShapeError> {
-        Ok(Shape::build(label.into(), Outline::new(boundary, spikes, None)?))
+        Shape::build(label.into(), Outline::new(boundary, spikes, None)?)
     }
 
     /// Like [`Shape::new`] for a polygon that is the union of the given convex
@@ -43,14 +46,14 @@ impl Shape {
         boundary: Vec<Edge>,
         pieces: Vec<Vec<Vec2>>,
     ) -> Result<Shape, ShapeError> {
-        Ok(Shape::build(label.into(), Outline::new(boundary, Vec::new(), Some(pieces))?))
+        Shape::build(label.into(), Outline::new(boundary, Vec::new(), Some(pieces))?)
     }
 
-    fn build(label: String, outline: Outline) -> Shape {
-        let properties = Properties::of(&outline);
+    fn build(label: String, outline: Outline) -> Result<Shape, ShapeError> {
+        let properties = Properties::of(&outline)?;
         let Outline { region, spikes, pieces, area, .. } = outline;
         let body = Body::new(region, &spikes, pieces, area, &properties);
-        Shape { label, spikes, area, properties, body }
+        Ok(Shape { label, spikes, area, properties, body })
     }
 
     /// The same shape under another label.

@@ -66,8 +66,12 @@ fn fat_cross_areas() {
         assert!(s.is_centrally_symmetric());
         assert_eq!(s.is_convex(), w == 1.0);
     }
-    let near_one = families::fat_cross(1.0 - 1e-9).unwrap();
-    assert!(rel(near_one.area(), area::fat_cross(1.0 - 1e-9)) < 1e-12);
+    let near_one = families::fat_cross(1.0 - 1e-8).unwrap();
+    assert!(rel(near_one.area(), area::fat_cross(1.0 - 1e-8)) < 1e-12);
+    // Closer to one, the notches' edges (1e-9) are shorter than the
+    // circumradius over MAX_SCALE_SPREAD.
+    let e = families::fat_cross(1.0 - 1e-9).unwrap_err();
+    assert!(matches!(e, densest_shapes::ShapeError::ScaleSpread { .. }), "{e:?}");
     for bad in [0.0, -0.1, 1.0001, f64::NAN] {
         assert!(families::fat_cross(bad).is_err(), "w={bad}");
     }

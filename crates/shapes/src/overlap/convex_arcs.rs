@@ -49,6 +49,37 @@ fn rotate(u: Vec2, angle: f64) -> Vec2 {
     Vec2::new(c * u.x - s * u.y, s * u.x + c * u.y)
 }
 
+/// The direction of the `s`-th of `steps` equally spaced pseudo-angles.
+fn fan_direction(s: usize, steps: usize) -> Vec2 {
+    super::fan::pseudo_angle_direction(4.0 * s as f64 / steps as f64).normalize()
+}
+
+/// For each of `steps` equally spaced pseudo-angles, the feature whose range,
+/// measured from its start, holds that direction (the one whose start is the
+/// nearest behind it, counter-clockwise). The directions and the features'
+/// starts both turn counter-clockwise, so the feature only moves forward:
+/// one sweep, O(steps + features).
+fn feature_fan(features: &[Feature], steps: usize) -> Vec<u16> {
+    let k = features.len();
+    let behind = |i: usize, d: Vec2| angle_between(features[i].start, d);
+    let first = fan_direction(0, steps);
+    let mut best = (0..k).min_by(|&i, &j| behind(i, first).total_cmp(&behind(j, first))).unwrap_or(0);
+    (0..steps)
+        .map(|s| {
+            let d = fan_direction(s, steps);
+            for _ in 0..k {
+                let next = if best + 1 == k { 0 } else { best + 1 };
+                if behind(next, d) < behind(best, d) {
+                    best = next;
+                } else {
+                    break;
+                }
+            }
+            best as u16
+        })
+        .collect()
+}
+
 impl ConvexArcs {
     /// The features of a convex counter-clockwise boundary (segments and
     /// counter-clockwise arcs) whose inradius about the origin is `inradius`.
@@ -98,20 +129,7 @@ impl ConvexArcs {
         {
             return None;
         }
-        let k = features.len();
-        let steps = (32 * k).next_power_of_two();
-        let fan = (0..steps)
-            .map(|s| {
-                let d = super::fan::pseudo_angle_direction(4.0 * s as f64 / steps as f64);
-                let d = d.normalize();
-                // The feature whose range, measured from its start, holds d.
-                (0..k)
-                    .min_by(|&i, &j| {
-                        angle_between(features[i].start, d).total_cmp(&angle_between(features[j].start, d))
-                    })
-                    .unwrap_or(0) as u16
-            })
-            .collect();
+        let fan = feature_fan(&features, (32 * features.len()).next_power_of_two());
         features.push(features[0]);
         let size = boundary.iter().map(|e| e.max_distance_from_origin()).fold(0.0, f64::max);
         Some(ConvexArcs { features, fan, floor: inradius - 1e-12 * size })
@@ -213,6 +231,28 @@ mod tests {
     use crate::overlap::general::edge_pairs_overlap;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn feature_fan_matches_a_full_scan() {
+        let shapes = [
+            curved_triangle(0.3).unwrap(),
+            curved_triangle(INV_SQRT3).unwrap(),
+            curved_triangle(1.0).unwrap(),
+            regular_polygon(8).unwrap(),
+            regular_polygon(37).unwrap(),
+        ];
+        for shape in &shapes {
+            let arcs = super::ConvexArcs::new(shape.boundary(), shape.inradius()).unwrap();
+            let features = &arcs.features[..arcs.len()];
+            let steps = arcs.fan.len();
+            for (s, &entry) in arcs.fan.iter().enumerate() {
+                let d = super::fan_direction(s, steps);
+                let behind = |i: usize| super::angle_between(features[i].start, d);
+                let scan = (0..features.len()).min_by(|&i, &j| behind(i).total_cmp(&behind(j))).unwrap();
+                assert_eq!(entry as usize, scan, "{}: s = {s}", shape.label());
+            }
+        }
+    }
 
     /// The support walk and the edge-crossing path agree on random poses,
     /// near-touching ones included (bisected to 1e-9 of contact).

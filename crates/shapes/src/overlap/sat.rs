@@ -61,13 +61,7 @@ impl ConvexPolygon {
         // size; the floor stays well below that.
         let support_floor = if lowest > 0.0 { lowest - 1e-12 * size } else { f64::NEG_INFINITY };
         let rect = as_rect(&vertices);
-        let steps = (32 * n).next_power_of_two();
-        let fan = (0..steps)
-            .map(|k| {
-                let d = pseudo_angle_direction(4.0 * k as f64 / steps as f64);
-                (0..n).max_by(|&i, &j| normals[i].dot(&d).total_cmp(&normals[j].dot(&d))).unwrap_or(0) as u32
-            })
-            .collect();
+        let fan = normal_fan(&normals, (32 * n).next_power_of_two());
         ConvexPolygon {
             vertices,
             normals,
@@ -113,6 +107,38 @@ impl ConvexPolygon {
         let (j, h) = ((i + 1) % n, (i + n - 1) % n);
         (i, best, dot(j), dot(h))
     }
+}
+
+/// For each of `steps` equally spaced pseudo-angles, the index of the normal
+/// with the largest dot product with that direction (the last such index on
+/// ties). The directions turn counter-clockwise and so do the normals, so
+/// the best index only moves forward: one sweep, O(steps + n).
+fn normal_fan(normals: &[Vec2], steps: usize) -> Vec<u32> {
+    let n = normals.len();
+    if n == 0 {
+        return vec![0; steps];
+    }
+    let dot = |i: usize, d: Vec2| normals[i].dot(&d);
+    let first = pseudo_angle_direction(0.0);
+    let mut best = (0..n).max_by(|&i, &j| dot(i, first).total_cmp(&dot(j, first))).unwrap_or(0);
+    (0..steps)
+        .map(|k| {
+            let d = pseudo_angle_direction(4.0 * k as f64 / steps as f64);
+            let mut moves = 0;
+            loop {
+                let next = if best + 1 == n { 0 } else { best + 1 };
+                let (here, there) = (dot(best, d), dot(next, d));
+                // Forward while the next is better, or as good and later.
+                if moves < n && (there > here || (there == here && next > best)) {
+                    best = next;
+                    moves += 1;
+                } else {
+                    break;
+                }
+            }
+            best as u32
+        })
+        .collect()
 }
 
 /// Whether the polygons' interiors overlap by more than `tol`: true exactly
@@ -219,6 +245,32 @@ mod tests {
         assert!(!sat_overlap(&a, &a, &m, 1e-12));
         let m = Motion { cos: c, sin: s, offset: Vec2::new(reach - 1e-9, 0.0) };
         assert!(sat_overlap(&a, &a, &m, 1e-12));
+    }
+
+    #[test]
+    fn normal_fan_matches_a_full_scan() {
+        let polygons = (3..=40).map(|n| {
+            (0..n)
+                .map(|i| {
+                    let a = std::f64::consts::FRAC_PI_2 + std::f64::consts::TAU * i as f64 / n as f64;
+                    Vec2::new(a.cos(), a.sin())
+                })
+                .collect::<Vec<_>>()
+        });
+        let arm = [(-1.0, -0.3), (1.0, -0.3), (1.0, 0.3), (-1.0, 0.3)].map(|(x, y)| Vec2::new(x, y));
+        let square = square().vertices().to_vec();
+        for vertices in polygons.chain([arm.to_vec(), square]) {
+            let poly = ConvexPolygon::new(vertices);
+            let n = poly.normals.len();
+            let steps = (32 * n).next_power_of_two();
+            for (k, &entry) in poly.fan.iter().enumerate() {
+                let d = pseudo_angle_direction(4.0 * k as f64 / steps as f64);
+                let scan = (0..n)
+                    .max_by(|&i, &j| poly.normals[i].dot(&d).total_cmp(&poly.normals[j].dot(&d)))
+                    .unwrap();
+                assert_eq!(entry as usize, scan, "n = {n}, k = {k}");
+            }
+        }
     }
 
     #[test]
