@@ -33,6 +33,7 @@ mod packing;
 mod polish;
 mod search;
 mod start;
+mod supercell;
 
 pub use moves::{MoveSizes, StrainStep};
 pub use packing::{Blocker, Neighbourhood, Packing, SEARCH_TOLERANCE, wrap_unit};
@@ -42,3 +43,4 @@ pub use search::{
     search_from_random,
 };
 pub use start::{StartKind, inverted_copies, random_start, random_start_with};
+pub use supercell::{supercell, supercell_starts, supercells};
