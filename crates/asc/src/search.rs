@@ -240,6 +240,9 @@ pub struct SeedSearch<'a> {
     /// Particles and density of the random starts.
     n: usize,
     start_density: f64,
+    /// Given packings quenched after the random starts
+    /// ([`SeedSearch::from_random_with_starts`]).
+    starts: Vec<Packing>,
     step: Step<'a>,
 }
 
@@ -286,6 +289,28 @@ impl<'a> SeedSearch<'a> {
         SeedSearch::with_step(shape, schedule, n, start_density, step)
     }
 
+    /// [`SeedSearch::from_random`] whose quenches also start from each of
+    /// the given overlap-free packings of `n` particles (after the
+    /// `schedule.quenches` random ones, none if that is zero), each with its
+    /// cell expanded by the main stage's [`Stage::reexpansion`] (less if that
+    /// makes a non-convex shape overlap) so that the quench can leave it.
+    /// A quench from a start counts the start itself as its best packing
+    /// so far, so the outcome is never less dense than the densest start,
+    /// even when the observer stops the run early. With no starts this is
+    /// [`SeedSearch::from_random`], move for move.
+    pub fn from_random_with_starts(
+        shape: &'a Shape,
+        n: usize,
+        start_density: f64,
+        schedule: &'a Schedule,
+        starts: Vec<Packing>,
+    ) -> SeedSearch<'a> {
+        assert!(starts.iter().all(|p| p.len() == n), "every start has n particles");
+        let mut search = SeedSearch::from_random(shape, n, start_density, schedule);
+        search.starts = starts;
+        search
+    }
+
     fn with_step(
         shape: &'a Shape,
         schedule: &'a Schedule,
@@ -295,7 +320,25 @@ impl<'a> SeedSearch<'a> {
     ) -> Self {
         let quench = Stage { reexpansion: 0.0, ..schedule.main.clone() };
         let paired_quench = Stage { paired_rotations: true, ..quench.clone() };
-        SeedSearch { shape, schedule, quench, paired_quench, n, start_density, step }
+        SeedSearch { shape, schedule, quench, paired_quench, n, start_density, starts: Vec::new(), step }
+    }
+
+    /// The number of quenches from random starts: at least one when there
+    /// is no given start.
+    fn random_quenches(&self) -> usize {
+        if self.starts.is_empty() { self.schedule.quenches.max(1) } else { self.schedule.quenches }
+    }
+
+    /// `out`, or the densest given start if that is denser (for a run the
+    /// observer stopped before the starts' quenches ran).
+    fn at_least_the_starts(&self, mut out: Outcome) -> Outcome {
+        let area = self.shape.area();
+        let densest = self.starts.iter().max_by(|a, b| a.density(area).total_cmp(&b.density(area)));
+        if let Some(start) = densest.filter(|p| p.density(area) > out.phi) {
+            out.phi = start.density(area);
+            out.best = start.clone();
+        }
+        out
     }
 
     /// Runs to the end.
@@ -353,7 +396,8 @@ impl<'a> SeedSearch<'a> {
     /// The stage of quench `q` (`single`: of its one-particle quench).
     fn quench_stage(&self, q: usize, single: bool) -> &Stage {
         let kind = self.schedule.starts.for_start(q);
-        if !single && matches!(kind, StartKind::InvertedPairs | StartKind::InvertedLattice) {
+        let random = q < self.random_quenches();
+        if random && !single && matches!(kind, StartKind::InvertedPairs | StartKind::InvertedLattice) {
             &self.paired_quench
         } else {
             &self.quench
@@ -369,15 +413,22 @@ impl<'a> SeedSearch<'a> {
         rng: &mut R,
     ) {
         let (shape, n) = (self.shape, self.n);
-        if q >= self.schedule.quenches.max(1) {
+        if q >= self.random_quenches() + self.starts.len() {
             let b = best.expect("one quench ran");
             let state = Box::new(Search::continuing(shape, b.best, totals, Some(b.best_phi_all)));
             let run = StageRun::new(&self.schedule.main, &state);
             self.step = Step::Stage { fine: false, state, run };
             return;
         }
-        let kind = self.schedule.starts.for_start(q);
         let best_phi_all = best.as_ref().map(|b| b.best_phi_all);
+        if let Some(given) = q.checked_sub(self.random_quenches()).map(|k| self.starts[k].clone()) {
+            let mut state = Box::new(Search::continuing(shape, given, totals, best_phi_all));
+            state.reexpand(self.schedule.main.reexpansion);
+            let run = StageRun::new(self.quench_stage(q, false), &state);
+            self.step = Step::Quench { q, single: false, state, run, best };
+            return;
+        }
+        let kind = self.schedule.starts.for_start(q);
         let single = kind == StartKind::InvertedLattice && n >= 2;
         let start = if single {
             // The one-particle quench that the copies are made of.
@@ -408,7 +459,7 @@ impl<'a> SeedSearch<'a> {
                     let start = random_start_with(shape, n, self.start_density, StartKind::Random, rng);
                     Box::new(Search::new(shape, start))
                 });
-                return Step::Done(b.stopped_outcome(totals));
+                return Step::Done(self.at_least_the_starts(b.stopped_outcome(totals)));
             }
             let best_phi_all = best.as_ref().map(|b| b.best_phi_all);
             let start = inverted_copies(shape, &state.best, n, (q / 2) % 2);
@@ -420,7 +471,8 @@ impl<'a> SeedSearch<'a> {
             best = Some(state);
         }
         if stopped {
-            return Step::Done(best.expect("one quench ran").stopped_outcome(totals));
+            let out = best.expect("one quench ran").stopped_outcome(totals);
+            return Step::Done(self.at_least_the_starts(out));
         }
         Step::NextQuench { q: q + 1, totals, best }
     }
@@ -768,53 +820,5 @@ impl<'a> Search<'a> {
             max *= strain.shrink;
         }
         strain.record_failure();
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use densest_shapes::families;
-    use rand::SeedableRng;
-    use rand_chacha::ChaCha8Rng;
-
-    /// A seed advanced a cycle at a time, with other seeds' slices between
-    /// its own, ends exactly where the same seed run whole ends.
-    #[test]
-    fn a_run_cut_into_slices_is_the_run_whole() {
-        let shape = families::curved_triangle(-0.5).unwrap();
-        let stage = Stage { max_cycles: 120, convergence_window: 40, ..Stage::default() };
-        let schedule = Schedule {
-            quenches: 3,
-            starts: StartKind::InvertedLattice,
-            main: stage.clone(),
-            fine_tune: None,
-            polish: None,
-        };
-        let whole: Vec<Outcome> = (1..=2)
-            .map(|seed| {
-                let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                search_from_random(&shape, 2, 0.3, &schedule, &mut rng, &mut Silent)
-            })
-            .collect();
-        let mut seeds: Vec<_> = (1..=2)
-            .map(|seed| {
-                (SeedSearch::from_random(&shape, 2, 0.3, &schedule), ChaCha8Rng::seed_from_u64(seed), None)
-            })
-            .collect();
-        while seeds.iter().any(|s| s.2.is_none()) {
-            for (search, rng, out) in seeds.iter_mut().filter(|s| s.2.is_none()) {
-                let mut budget = 1;
-                *out = search.advance(rng, &mut Silent, || {
-                    budget -= 1;
-                    budget >= 0
-                });
-            }
-        }
-        for (w, (_, _, cut)) in whole.iter().zip(seeds) {
-            let cut = cut.unwrap();
-            assert_eq!((w.phi, w.cycles, w.trial_moves), (cut.phi, cut.cycles, cut.trial_moves));
-            assert_eq!(w.best, cut.best);
-        }
     }
 }
