@@ -33,7 +33,9 @@ mod packing;
 mod polish;
 mod search;
 mod start;
+mod structure;
 mod supercell;
+mod symmetry;
 
 pub use moves::{MoveSizes, StrainStep};
 pub use packing::{Blocker, Neighbourhood, Packing, SEARCH_TOLERANCE, wrap_unit};
@@ -43,4 +45,5 @@ pub use search::{
     search_from_random,
 };
 pub use start::{StartKind, inverted_copies, random_start, random_start_with};
+pub use structure::{PlaneGroup, Structure, StructureTolerances, structure};
 pub use supercell::{supercell, supercell_starts, supercells};

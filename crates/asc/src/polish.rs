@@ -541,6 +541,71 @@ fn step(p: &Packing, layout: &Layout, z: &[f64], rho: f64, radius: f64) -> Packi
     out
 }
 
+/// The first-order test of a jammed packing: the optimum of the linear
+/// program "minimise `tr ε` over motions of the particles and strains of
+/// the cell inside the unit box (displacements up to the circumradius `R`
+/// per coordinate, rotations up to one radian, strains up to 1/2), particle
+/// 0 held in place, subject to every contact's linearised gap staying
+/// `≥ 0`", where the contacts are the feature pairs that [`polish`]
+/// linearises whose signed distance is at most `contact_tolerance · R`.
+/// Zero (to rounding) when no first-order motion shrinks the cell; negative
+/// otherwise (`-1` when nothing holds the cell at all). `None` if the
+/// linear program fails.
+pub(crate) fn first_order_residual(shape: &Shape, packing: &Packing, contact_tolerance: f64) -> Option<f64> {
+    let radius = shape.circumradius();
+    let features = Features::new(shape);
+    let layout = Layout { n: packing.len() };
+    let mut current = packing.clone();
+    current.wrap();
+    current.reduce();
+    let near = Neighbourhood::new(&current, radius);
+    let (cutoff, below) = (contact_tolerance * radius, 1e-9 * radius);
+    let mut contacts = Vec::new();
+    let mut found = Vec::new();
+    near.for_each_pair(|i, j, pose| {
+        let ri = near.rotation(i);
+        let pair = Pair { index: [i, j], d: rotate(ri, pose.offset), rot: [ri, near.rotation(j)] };
+        found.clear();
+        pair_contacts(&features, &pair, cutoff, below, &mut found);
+        contacts.extend(found.iter().map(|&c| (pair, c)));
+    });
+    // The unknowns in units of the box: displacement R, rotation 1, strain 1/2.
+    let scale = |v: usize| {
+        if v >= layout.strain() {
+            0.5
+        } else if v % 3 == 2 {
+            1.0
+        } else {
+            radius
+        }
+    };
+    let mut lp = Problem::new(OptimizationDirection::Minimize);
+    let e = layout.strain();
+    let vars: Vec<_> = (0..layout.len())
+        .map(|v| {
+            let obj = if v == e || v == e + 1 { 0.5 } else { 0.0 };
+            lp.add_var(obj, if v < 2 { (0.0, 0.0) } else { (-1.0, 1.0) })
+        })
+        .collect();
+    let mut grad = vec![0.0; layout.len()];
+    for (pair, c) in &contacts {
+        c.linearise(pair, &layout, &mut grad);
+        let scaled: Vec<f64> = grad.iter().enumerate().map(|(v, g)| g * scale(v)).collect();
+        let big = scaled.iter().map(|g| g.abs()).fold(0.0, f64::max);
+        if big <= 0.0 {
+            continue;
+        }
+        let terms: Vec<_> = scaled
+            .iter()
+            .enumerate()
+            .filter(|(_, g)| g.abs() > 1e-12 * big)
+            .map(|(v, g)| (vars[v], g / big))
+            .collect();
+        lp.add_constraint(terms.as_slice(), ComparisonOp::Ge, 0.0);
+    }
+    lp.solve().ok().and_then(|o| o.into_solution().ok()).map(|s| s.objective())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
