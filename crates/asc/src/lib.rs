@@ -15,6 +15,27 @@
 //! The library never prints or opens files, and its random stream is passed
 //! in, so a run depends only on its inputs and seed.
 //!
+//! # Searching over basis sizes
+//! A packing of `d` particles is also a packing of every multiple `m · d`:
+//! [`supercells`] lists its `σ(m)` supercells of index `m`, and
+//! [`supercell_starts`] those of a set of best packings whose basis divides
+//! `n`. [`SeedSearch::from_random_with_starts`] quenches from such starts
+//! besides its random ones and never ends below the densest of them, so a
+//! search over `N = 1, 2, …` that hands each size the best packings of its
+//! divisors is monotone in `N`:
+//! ```text
+//! let mut bests: Vec<(usize, Packing)> = Vec::new();
+//! for n in 1..=6 {
+//!     let starts = supercell_starts(&bests, n);
+//!     let out = SeedSearch::from_random_with_starts(&shape, n, 0.3, &schedule, starts).run(&mut rng, &mut Silent);
+//!     bests.push((n, out.best));
+//! }
+//! ```
+//! [`structure`] then says what a packing is: its primitive basis (a
+//! lattice found with `N = 4` reports 1), its [`PlaneGroup`], Table I's
+//! columns, contacts and rattlers, and whether the polishing linear program
+//! certifies it jammed to first order.
+//!
 //! # Example
 //! ```
 //! use densest_asc::{random_start, search, Schedule, Silent, Stage, StartKind};
@@ -37,13 +58,13 @@ mod structure;
 mod supercell;
 mod symmetry;
 
-pub use moves::{MoveSizes, StrainStep};
-pub use packing::{Blocker, Neighbourhood, Packing, SEARCH_TOLERANCE, wrap_unit};
+pub use moves::StrainStep;
+pub use packing::{Neighbourhood, Packing, wrap_unit};
 pub use polish::{Polish, Polished, polish};
 pub use search::{
     Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, SeedSearch, Silent, Stage, search,
     search_from_random,
 };
-pub use start::{StartKind, inverted_copies, random_start, random_start_with};
+pub use start::{StartKind, random_start};
 pub use structure::{PlaneGroup, Structure, StructureTolerances, structure};
 pub use supercell::{supercell, supercell_starts, supercells};

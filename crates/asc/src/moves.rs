@@ -7,11 +7,11 @@ use rand::Rng;
 /// Maximum translation and rotation of a trial movement, steered towards a
 /// target acceptance rate once per cycle.
 #[derive(Clone, Debug)]
-pub struct MoveSizes {
+pub(crate) struct MoveSizes {
     /// Maximum translation per axis (length).
-    pub translation: f64,
+    pub(crate) translation: f64,
     /// Maximum rotation (radians).
-    pub rotation: f64,
+    pub(crate) rotation: f64,
     max_translation: f64,
     tried: [u64; 2],
     accepted: [u64; 2],
@@ -24,25 +24,25 @@ const SMALLEST_SIZE: f64 = 1e-13;
 
 impl MoveSizes {
     /// Starts from the given maxima; translations never exceed `radius`.
-    pub fn new(translation: f64, rotation: f64, radius: f64) -> MoveSizes {
+    pub(crate) fn new(translation: f64, rotation: f64, radius: f64) -> MoveSizes {
         MoveSizes { translation, rotation, max_translation: radius, tried: [0; 2], accepted: [0; 2] }
     }
 
     /// Counts a trial translation.
-    pub fn record_translation(&mut self, accepted: bool) {
+    pub(crate) fn record_translation(&mut self, accepted: bool) {
         self.tried[0] += 1;
         self.accepted[0] += u64::from(accepted);
     }
 
     /// Counts a trial rotation.
-    pub fn record_rotation(&mut self, accepted: bool) {
+    pub(crate) fn record_rotation(&mut self, accepted: bool) {
         self.tried[1] += 1;
         self.accepted[1] += u64::from(accepted);
     }
 
     /// Shrinks a size whose acceptance fell below `target`, grows one above
     /// it, and resets the counts.
-    pub fn adapt(&mut self, target: f64) {
+    pub(crate) fn adapt(&mut self, target: f64) {
         let step = |size: &mut f64, tried: u64, acc: u64, cap: f64| {
             if tried == 0 {
                 return;
@@ -88,7 +88,7 @@ impl Default for StrainStep {
 
 impl StrainStep {
     /// Draws `ε` with components in `±max`, biased to shrink the cell.
-    pub fn sample<R: Rng>(&self, max: f64, rng: &mut R) -> Matrix2<f64> {
+    pub(crate) fn sample<R: Rng>(&self, max: f64, rng: &mut R) -> Matrix2<f64> {
         let mut u = || max * (2.0 * rng.random::<f64>() - 1.0);
         let (e11, e22, e12) = (u(), u(), u());
         let mut eps = Matrix2::new(e11, e12, e12, e22);
@@ -102,12 +102,12 @@ impl StrainStep {
     /// After a success: the next step starts from a few times the size that
     /// worked (the paper restores a fixed maximum; tracking the size that
     /// works saves the failing attempts near jamming).
-    pub fn record_success(&mut self, attempt: usize, max: f64) {
+    pub(crate) fn record_success(&mut self, attempt: usize, max: f64) {
         self.max = if attempt == 0 { (2.0 * max).min(self.cap) } else { (4.0 * max).min(self.cap) };
     }
 
     /// After a step with no success: start the next one smaller.
-    pub fn record_failure(&mut self) {
+    pub(crate) fn record_failure(&mut self) {
         self.max = (self.max * self.shrink.powi(self.attempts as i32 / 2)).max(1e-15);
     }
 }

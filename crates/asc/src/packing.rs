@@ -10,7 +10,7 @@ use nalgebra::Matrix2;
 /// same packing from freshly computed positions (another basis, a wrapped
 /// angle: about 1e-16 of rounding) must not tip any of them over the edge
 /// that [`Neighbourhood::any_overlap`] and `densest verify` test.
-pub const SEARCH_TOLERANCE: f64 = 0.5 * CONTACT_TOLERANCE;
+pub(crate) const SEARCH_TOLERANCE: f64 = 0.5 * CONTACT_TOLERANCE;
 
 /// A periodic packing of `N` copies of one shape: particle `i` sits at
 /// Cartesian position `lattice · frac[i]` with angle `angle[i]`, and every
@@ -170,32 +170,32 @@ impl Neighbourhood {
 
     /// Switches to another lattice (particles follow in fractional terms:
     /// call [`Neighbourhood::set_positions`] afterwards).
-    pub fn set_lattice(&mut self, lattice: Matrix2<f64>, circumradius: f64) {
+    pub(crate) fn set_lattice(&mut self, lattice: Matrix2<f64>, circumradius: f64) {
         self.lattice = lattice;
         self.lattice_inv = lattice.try_inverse().unwrap_or_else(Matrix2::identity);
         self.range = ImageRange::new(&lattice, 2.0 * circumradius);
     }
 
     /// Recomputes the cached positions from the packing.
-    pub fn set_positions(&mut self, packing: &Packing) {
+    pub(crate) fn set_positions(&mut self, packing: &Packing) {
         for i in 0..packing.len() {
             self.positions[i] = self.lattice * packing.frac[i];
         }
     }
 
     /// Updates the cache for particle `i`.
-    pub fn set_particle(&mut self, i: usize, position: Vec2, cos: f64, sin: f64) {
+    pub(crate) fn set_particle(&mut self, i: usize, position: Vec2, cos: f64, sin: f64) {
         self.positions[i] = position;
         self.rotations[i] = (cos, sin);
     }
 
     /// Cartesian position of particle `i`.
-    pub fn position(&self, i: usize) -> Vec2 {
+    pub(crate) fn position(&self, i: usize) -> Vec2 {
         self.positions[i]
     }
 
     /// `(cos, sin)` of particle `i`'s angle.
-    pub fn rotation(&self, i: usize) -> (f64, f64) {
+    pub(crate) fn rotation(&self, i: usize) -> (f64, f64) {
         self.rotations[i]
     }
 
@@ -276,7 +276,7 @@ impl Neighbourhood {
     /// Whether particle `i`, placed at `(p, c, s)` instead of its cached
     /// pose, overlaps any particle or periodic image (its own included), at
     /// the search's [`SEARCH_TOLERANCE`].
-    pub fn particle_overlaps(&self, shape: &Shape, i: usize, p: Vec2, c: f64, s: f64) -> bool {
+    pub(crate) fn particle_overlaps(&self, shape: &Shape, i: usize, p: Vec2, c: f64, s: f64) -> bool {
         self.particle_overlaps_from(shape, i, p, c, s, &mut Blocker::default())
     }
 
@@ -284,7 +284,7 @@ impl Neighbourhood {
     /// first and recording there the pair found overlapping. The answer is
     /// the same; only the order of the tests changes.
     #[inline]
-    pub fn particle_overlaps_from(
+    pub(crate) fn particle_overlaps_from(
         &self,
         shape: &Shape,
         i: usize,
@@ -323,13 +323,13 @@ impl Neighbourhood {
     /// [`Neighbourhood::any_overlap`] with another touching tolerance
     /// (relative to the circumradius); the search checks with
     /// [`SEARCH_TOLERANCE`].
-    pub fn any_overlap_within(&self, shape: &Shape, tolerance: f64) -> bool {
+    pub(crate) fn any_overlap_within(&self, shape: &Shape, tolerance: f64) -> bool {
         self.any_overlap_from(shape, tolerance, &mut Blocker::default())
     }
 
     /// [`Neighbourhood::any_overlap_within`], trying the pair in `blocker`
     /// first and recording there the pair found overlapping.
-    pub fn any_overlap_from(&self, shape: &Shape, tolerance: f64, blocker: &mut Blocker) -> bool {
+    pub(crate) fn any_overlap_from(&self, shape: &Shape, tolerance: f64, blocker: &mut Blocker) -> bool {
         let hint = self.hint(blocker);
         if let Some((i, j, n)) = hint
             && self.image_overlaps(shape, tolerance, self.body(i), self.body(j), n)
@@ -385,7 +385,7 @@ type Cell = [i64; 2];
 /// fails on the same pair again, so the next test tries it first and then
 /// skips it; a stale entry only costs one test.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Blocker {
+pub(crate) struct Blocker {
     pair: Option<(usize, usize, Cell)>,
 }
 

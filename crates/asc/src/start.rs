@@ -45,7 +45,7 @@ impl StartKind {
 /// along lattice vector `axis` (0 or 1), every second copy turned by π; the
 /// cell is stretched along `axis` only (by factors of 1.1) until no two
 /// particles overlap. See [`StartKind::InvertedLattice`].
-pub fn inverted_copies(shape: &Shape, single: &Packing, n: usize, axis: usize) -> Packing {
+pub(crate) fn inverted_copies(shape: &Shape, single: &Packing, n: usize, axis: usize) -> Packing {
     assert!(single.len() == 1 && axis < 2 && n >= 1);
     let radius = shape.circumradius();
     let (f0, a0) = (single.frac[0], single.angle[0]);
@@ -80,7 +80,13 @@ pub fn random_start<R: Rng>(shape: &Shape, n: usize, phi: f64, rng: &mut R) -> P
 
 /// [`random_start`] with the orientations drawn as `kind` says
 /// (`InvertedPairs`; every other kind counts as `Random` here).
-pub fn random_start_with<R: Rng>(shape: &Shape, n: usize, phi: f64, kind: StartKind, rng: &mut R) -> Packing {
+pub(crate) fn random_start_with<R: Rng>(
+    shape: &Shape,
+    n: usize,
+    phi: f64,
+    kind: StartKind,
+    rng: &mut R,
+) -> Packing {
     let radius = shape.circumradius();
     // A cell side of at least 2R keeps a particle clear of its own images.
     let mut side = (n as f64 * shape.area() / phi).sqrt().max(2.0 * radius * 1.01);
