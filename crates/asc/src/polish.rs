@@ -38,6 +38,16 @@ use nalgebra::Matrix2;
 /// two bodies and the strain add up to about 1.5 (measured); 3 leaves room.
 const SECOND_ORDER: f64 = 3.0;
 
+/// The second-order error bound of a step, in units of `rho²/R`:
+/// [`SECOND_ORDER`], times `R / r` for the smallest concave arc of radius
+/// `r < R`. Moving a point inside a concave arc sideways by `rho` takes it
+/// `rho² / 2r` closer to the arc, against the linearised gap; convex arcs
+/// and straight edges err the other way or not at all.
+fn second_order(features: &Features, radius: f64) -> f64 {
+    let concave = features.arcs.iter().filter(|(_, convex)| !convex).map(|(a, _)| a.radius);
+    SECOND_ORDER * concave.fold(1.0, |k: f64, r| k.max(radius / r))
+}
+
 /// Settings of the polishing stage.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polish {
@@ -443,7 +453,7 @@ pub fn polish(
         let below = 1e-9 * radius;
         // Second-order error of the linearised contacts after a step of
         // size rho: measured at about 1.5 rho²/R on jammed polygons.
-        let margin = SECOND_ORDER * rho * rho / radius;
+        let margin = second_order(&features, radius) * rho * rho / radius;
         let near = Neighbourhood::new(&current, radius);
         contacts.clear();
         let mut found = Vec::new();
