@@ -293,6 +293,31 @@ fn spike_side(
     }
 }
 
+/// The points within `reach` of a tip where two concave arcs meet that lie
+/// beyond both arcs (in neither's angular range), each paired with the arc
+/// whose disc it is deeper inside: the contact of that arc is extended past
+/// its end. Outside the shape near the tip is the union of the two discs,
+/// so a point that stays inside one of them stays clear; without it a point
+/// touching the tip head on (tip against tip) would meet no contact at all.
+fn beyond_tips(features: &Features, points: &[Vec2], reach: f64) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let depth = |arc: &Arc, p: Vec2| arc.radius - (p - arc.center).norm();
+    for (i, &(a, ca)) in features.arcs.iter().enumerate() {
+        for (j, &(b, cb)) in features.arcs.iter().enumerate() {
+            if ca || cb || i == j || (a.to - b.from).norm() > 1e-12 * (1.0 + a.to.norm()) {
+                continue;
+            }
+            for (k, &p) in points.iter().enumerate() {
+                let beyond = !a.contains_direction(p - a.center) && !b.contains_direction(p - b.center);
+                if beyond && (p - a.to).norm() <= reach {
+                    out.push(if depth(&a, p) >= depth(&b, p) { (i, k) } else { (j, k) });
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Collects the contacts of a pair whose signed distance lies in
 /// `[-below, cutoff]`.
 fn pair_contacts(features: &Features, pair: &Pair, cutoff: f64, below: f64, out: &mut Vec<Contact>) {
@@ -348,11 +373,12 @@ fn pair_contacts(features: &Features, pair: &Pair, cutoff: f64, below: f64, out:
             }
         }
         // Y's points against X's arcs.
-        for &(a, convex) in &features.arcs {
+        let beyond = beyond_tips(features, &points, cutoff);
+        for (index, &(a, convex)) in features.arcs.iter().enumerate() {
             let sign = if convex { 1.0 } else { -1.0 };
             for (k, &p) in points.iter().enumerate() {
                 let v = p - a.center;
-                if !a.contains_direction(v) {
+                if !a.contains_direction(v) && !beyond.contains(&(index, k)) {
                     continue;
                 }
                 if keep(sign * (v.norm() - a.radius)) {
