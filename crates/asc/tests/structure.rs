@@ -3,7 +3,7 @@
 //! seen through supercells.
 
 use densest_asc::{
-    Packing, PlaneGroup, Schedule, Silent, Stage, Structure, StructureTolerances, random_start,
+    Packing, PlaneGroup, Schedule, Silent, Stage, StartKind, Structure, StructureTolerances, random_start,
     search_from_random, structure, supercells,
 };
 use densest_shapes::{Shape, families};
@@ -108,4 +108,28 @@ fn a_dilute_random_packing_is_not_jammed() {
     assert_eq!((s.primitive_basis, s.group, s.rattlers), (3, PlaneGroup::P1, 3));
     assert_eq!(s.contacts_per_particle, 0.0);
     assert!(!s.certified && s.residual < -0.1, "residual {}", s.residual);
+}
+
+#[test]
+fn moon_double_lattice_has_a_centrally_symmetric_basis() {
+    // Table I: for moons the centrally symmetric basis depends on k; the
+    // k = 0.5 optimum is a double lattice (Table IV, D1).
+    let moon = families::moon(0.5).unwrap();
+    // Quenched from inverted pairs with paired rotations: a double lattice.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let main = Stage { max_cycles: 1500, moves_per_particle: 50, paired_rotations: true, ..Stage::default() };
+    let schedule = Schedule {
+        quenches: 1,
+        starts: StartKind::InvertedPairs,
+        main,
+        fine_tune: None,
+        ..Schedule::default()
+    };
+    let p = search_from_random(&moon, 2, 0.2, &schedule, &mut rng, &mut Silent).best;
+    // Table IV's D1 double lattice at k = 0.5 (the seed tables: 0.928675).
+    assert!(p.density(moon.area()) > 0.9286, "{}", p.density(moon.area()));
+    let s = of(&moon, &p);
+    assert_eq!((s.centrally_symmetric_particle, s.centrally_symmetric_basis), (false, true));
+    assert_eq!((s.primitive_basis, s.group.rotation_order()), (2, 2), "{}", s.group);
+    assert!(s.certified, "residual {}", s.residual);
 }
