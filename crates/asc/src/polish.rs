@@ -318,6 +318,39 @@ fn beyond_tips(features: &Features, points: &[Vec2], reach: f64) -> Vec<(usize, 
     out
 }
 
+/// The points within `reach` of an outermost tip `T` where two concave
+/// arcs `(i, j)` meet that lie beyond the tip's supporting line (at most
+/// `below` short of it), as `(point, (i, j), T)`. The shape lies inside the
+/// circumscribed circle, so it lies behind the line through `T` across
+/// `T`'s direction: keeping the point beyond that line keeps it clear, the
+/// one constraint needed where a tip meets a tip (the arcs' contacts there
+/// are the intersection of their discs, which forbids free motions).
+fn tip_planes(
+    features: &Features,
+    points: &[Vec2],
+    reach: f64,
+    below: f64,
+) -> Vec<(usize, (usize, usize), Vec2)> {
+    let outermost = features.points.iter().map(|p| p.norm()).fold(0.0, f64::max);
+    let mut out = Vec::new();
+    for (i, &(a, ca)) in features.arcs.iter().enumerate() {
+        for (j, &(b, cb)) in features.arcs.iter().enumerate() {
+            let tip = a.to;
+            let meet = (tip - b.from).norm() <= 1e-12 * (1.0 + tip.norm());
+            if ca || cb || i == j || !meet || tip.norm() < outermost * (1.0 - 1e-12) {
+                continue;
+            }
+            let n = tip / tip.norm();
+            for (k, &p) in points.iter().enumerate() {
+                if (p - tip).norm() <= reach && n.dot(&(p - tip)) >= -below {
+                    out.push((k, (i, j), tip));
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Collects the contacts of a pair whose signed distance lies in
 /// `[-below, cutoff]`.
 fn pair_contacts(features: &Features, pair: &Pair, cutoff: f64, below: f64, out: &mut Vec<Contact>) {
@@ -373,12 +406,24 @@ fn pair_contacts(features: &Features, pair: &Pair, cutoff: f64, below: f64, out:
             }
         }
         // Y's points against X's arcs.
+        let planes = tip_planes(features, &points, cutoff, below);
+        for &(k, _, tip) in &planes {
+            let normal = tip / tip.norm();
+            if keep(normal.dot(&(points[k] - tip))) {
+                let q = Material { body: x, x: tip };
+                let p = Material { body: y, x: features.points[k] };
+                out.push(Contact::Plane { owner: x, normal, q, p, offset: 0.0 });
+            }
+        }
         let beyond = beyond_tips(features, &points, cutoff);
         for (index, &(a, convex)) in features.arcs.iter().enumerate() {
             let sign = if convex { 1.0 } else { -1.0 };
             for (k, &p) in points.iter().enumerate() {
                 let v = p - a.center;
                 if !a.contains_direction(v) && !beyond.contains(&(index, k)) {
+                    continue;
+                }
+                if planes.iter().any(|&(t, (i, j), _)| t == k && (i == index || j == index)) {
                     continue;
                 }
                 if keep(sign * (v.norm() - a.radius)) {
