@@ -41,27 +41,26 @@ fn ten_disks_in_the_square_json_has_the_documented_fields() {
 
 #[test]
 fn seeds_do_not_depend_on_the_thread_count() {
-    let args = |t: &'static str| {
-        [
-            "billiards",
-            "--container",
-            "torus",
-            "--n",
-            "30",
-            "--seeds",
-            "3",
-            "--rate",
-            "0.1",
-            "--json",
-            "--threads",
-            t,
-        ]
+    let args = ["billiards", "--container", "torus", "--n", "30", "--seeds", "3", "--rate", "0.1", "--json"];
+    let in_pool = |threads: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_densest"))
+            .args(args)
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(crate::util::root())
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
     };
-    let a = json(&args("1"));
-    let b = json(&args("2"));
+    let a = in_pool("1");
+    let b = in_pool("2");
+    // The deprecated --threads still sets the pool size.
+    let c = json(&[&args[..], &["--threads", "1"]].concat());
     for k in 0..3 {
-        assert_eq!(a["runs"][k]["phi"], b["runs"][k]["phi"]);
-        assert_eq!(a["runs"][k]["collisions"], b["runs"][k]["collisions"]);
+        for other in [&b, &c] {
+            assert_eq!(a["runs"][k]["phi"], other["runs"][k]["phi"]);
+            assert_eq!(a["runs"][k]["collisions"], other["runs"][k]["collisions"]);
+        }
     }
 }
 

@@ -6,5 +6,6 @@ mod gsd;
 mod lattice;
 mod run;
 mod shapes_cli;
+mod standalone;
 mod sweep;
 mod util;

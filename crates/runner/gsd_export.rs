@@ -9,7 +9,7 @@
 //! `log/densest/box_f64` (the rotated lattice rows), `position_f64`,
 //! `theta_f64`, the rotation applied, and the whole packing JSON.
 
-use crate::packing_file::PackingJson;
+use crate::input::packing_file::PackingJson;
 use anyhow::{Context, Result, anyhow, bail};
 use densest_shapes::{Edge, Shape, Vec2};
 use hoomd_gsd::file_layer::GsdFile;

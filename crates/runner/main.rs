@@ -1,27 +1,19 @@
 //! `densest`: densest packings of hard particles from the command line.
 //!
 //! `main` only parses arguments and turns errors into a message and an exit
-//! code; each subcommand lives in its own module.
+//! code; each subcommand lives in its own module under `cmd/`.
 
-mod billiards_cmd;
-mod cmd_check;
-mod cmd_convert;
-mod cmd_overlap;
-mod cmd_run;
-mod cmd_shape;
-mod cmd_sweep;
-mod cmd_verify;
+mod cmd;
+mod data;
 mod gsd_export;
-mod lattice_cmd;
-mod packing_file;
-mod picture;
-mod plot;
+mod input;
+mod output;
 mod reference;
-mod run_file;
-mod shape_file;
-mod sweep_file;
+mod render;
+mod seeds;
 
 use clap::{Parser, Subcommand};
+use cmd::{billiards, check, convert, lattice, overlap, run, shape, sweep, verify};
 use std::process::ExitCode;
 
 /// Densest packings of hard particles.
@@ -35,37 +27,60 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Exact properties of a shape file.
-    Shape(cmd_shape::ShapeArgs),
+    Shape(shape::ShapeArgs),
     /// Densest periodic packing search (ASC) from a run or shape file.
-    Run(cmd_run::RunArgs),
+    Run(run::RunArgs),
     /// Parameter sweep: one run per point, resumable, CSV and plots; or a row workspace.
-    Sweep(cmd_sweep::SweepArgs),
+    Sweep(sweep::SweepArgs),
     /// Run reference cases and compare with tabulated densities.
-    Check(cmd_check::CheckArgs),
+    Check(check::CheckArgs),
     /// Re-check a packing file: overlaps, φ, contacts, smallest other gap.
-    Verify(cmd_verify::VerifyArgs),
+    Verify(verify::VerifyArgs),
     /// Write a packing file as GSD (HOOMD schema) for OVITO and HOOMD-blue.
-    Convert(cmd_convert::ConvertArgs),
+    Convert(convert::ConvertArgs),
     /// Overlap test of two shapes on a file of poses.
-    Overlap(cmd_overlap::OverlapArgs),
+    Overlap(overlap::OverlapArgs),
     /// Densest packing of one aligned body per site of a fixed lattice.
-    Lattice(lattice_cmd::LatticeArgs),
+    Lattice(lattice::LatticeArgs),
     /// Event-driven growing-disk packings.
-    Billiards(billiards_cmd::BilliardsArgs),
+    Billiards(billiards::BilliardsArgs),
+}
+
+/// Makes a closed stdout end the process quietly, as a pipe reader closing
+/// early (`densest run ... | head -1`) would end any Unix tool: Rust ignores
+/// SIGPIPE, so a write to the closed pipe fails and `println!` panics; the
+/// panic hook turns that panic into the default action of SIGPIPE (the
+/// process ends as killed by it, which the shell reports as status 141).
+fn end_quietly_on_broken_pipe() {
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or_default();
+        if message.contains("failed printing to stdout") && message.contains("Broken pipe") {
+            let _ = signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);
+            std::process::exit(141);
+        }
+        default_hook(info);
+    }));
 }
 
 fn main() -> ExitCode {
+    end_quietly_on_broken_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Shape(args) => cmd_shape::run(args),
-        Command::Overlap(args) => cmd_overlap::run(args),
-        Command::Convert(args) => cmd_convert::run(args),
-        Command::Run(args) => cmd_run::run(args),
-        Command::Verify(args) => cmd_verify::run(args),
-        Command::Check(args) => cmd_check::run(args),
-        Command::Sweep(args) => cmd_sweep::run(args),
-        Command::Lattice(args) => lattice_cmd::run(args),
-        Command::Billiards(args) => billiards_cmd::run(args),
+        Command::Shape(args) => shape::run(args),
+        Command::Overlap(args) => overlap::run(args),
+        Command::Convert(args) => convert::run(args),
+        Command::Run(args) => run::run(args),
+        Command::Verify(args) => verify::run(args),
+        Command::Check(args) => check::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Lattice(args) => lattice::run(args),
+        Command::Billiards(args) => billiards::run(args),
     };
     match result {
         Ok(code) => code,
@@ -78,6 +93,7 @@ fn main() -> ExitCode {
 
 #[cfg(test)]
 mod tests {
+    use crate::input::Kind;
     use std::path::{Path, PathBuf};
 
     /// Every `.toml` under `dir`, subfolders included.
@@ -101,18 +117,15 @@ mod tests {
         let files = toml_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("runs"));
         assert!(files.len() > 20, "{} files", files.len());
         for path in files {
-            let name = path.file_name().unwrap().to_string_lossy().to_string();
-            let loaded = if crate::sweep_file::is_sweep_file(&path).unwrap() {
-                crate::sweep_file::load_sweep(&path).map(drop)
-            } else if name.starts_with("billiards_") {
-                let args =
-                    crate::billiards_cmd::BilliardsArgs { file: Some(path.clone()), ..Default::default() };
-                crate::billiards_cmd::plan(&args).map(drop)
-            } else {
-                crate::cmd_run::plan(&path, &[], None, None)
-                    .and_then(|plan| crate::cmd_run::load_start(&plan))
-                    .map(drop)
-            };
+            let loaded = crate::input::read_toml(&path).and_then(|(kind, text)| match kind {
+                Kind::Sweep => crate::input::sweep_file::parse_sweep(&path, &text).map(drop),
+                Kind::Billiards => {
+                    crate::input::billiards_file::plan(Some(&path), &Default::default(), false).map(drop)
+                }
+                Kind::Run | Kind::Shape => crate::input::run_file::plan_from_text(&path, kind, &text, &[])
+                    .and_then(|plan| crate::input::run_file::load_start(&plan))
+                    .map(drop),
+            });
             if let Err(e) = loaded {
                 panic!("{}: {e:#}", path.display());
             }

@@ -1,9 +1,9 @@
 //! Tabulated densities: the project's copy of the seed tables
-//! (`tests/seed_tables.toml`), looked up by entry id.
+//! (`tests/seed_tables.toml`, compiled in; see [`crate::data`]), looked up
+//! by entry id or by shape parameters.
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Result, anyhow};
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
 
 /// One tabulated density.
 #[derive(Debug, Clone, Deserialize)]
@@ -54,21 +54,10 @@ struct Tables {
     entry: Vec<Entry>,
 }
 
-/// Where the tables live: `tests/seed_tables.toml` in the workspace, found
-/// from the working directory or from the binary's build location.
-pub fn tables_path() -> PathBuf {
-    let local = Path::new("tests/seed_tables.toml");
-    if local.exists() {
-        return local.to_path_buf();
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/seed_tables.toml")
-}
-
 /// All entries.
 pub fn load() -> Result<Vec<Entry>> {
-    let path = tables_path();
-    let text = std::fs::read_to_string(&path).with_context(|| format!("{}: cannot read", path.display()))?;
-    let t: Tables = toml::from_str(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let (name, text) = crate::data::seed_tables()?;
+    let t: Tables = toml::from_str(&text).map_err(|e| anyhow!("{name}: {e}"))?;
     Ok(t.entry)
 }
 
@@ -109,8 +98,6 @@ pub fn lookup(family: &str, params: &[(String, f64)]) -> Result<Option<Entry>> {
 
 /// The entry with this id.
 pub fn find(id: &str) -> Result<Entry> {
-    load()?
-        .into_iter()
-        .find(|e| e.id == id)
-        .ok_or_else(|| anyhow!("reference {id:?} is not in {}", tables_path().display()))
+    let (name, _) = crate::data::seed_tables()?;
+    load()?.into_iter().find(|e| e.id == id).ok_or_else(|| anyhow!("reference {id:?} is not in {name}"))
 }

@@ -6,15 +6,16 @@
 //! `lattice.csv`, `singular.csv` and a plot `lattice.svg` (φ(X) above, the
 //! orientation below, local maxima and minima marked) into `--out DIR`.
 
-use crate::packing_file::write_atomic;
-use crate::plot::{nice_ticks, trim, xml, y_ticks};
-use crate::shape_file::{load_shape, parse_sets};
+use crate::input::numbers::{Range, parse_positive};
+use crate::input::shape_file::{load_shape, parse_sets};
+use crate::output::write_atomic;
+use crate::render::lattice_plot::{CurvePoint, Extremum, LatticePlot, lattice_plot};
+use crate::seeds::{self, Bar, run_items};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, ValueEnum};
 use densest_lattice::{
     Body2, Ellipse, Lattice2, Lattice3, LatticeKind, Rectangle, ShapeBody, plane_packing, spheroid_packing,
 };
-use rayon::prelude::*;
 use serde_json::json;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -144,52 +145,17 @@ enum AnyLattice {
     Space(Lattice3),
 }
 
-/// Parses a positive number, also as a fraction `p/q`.
-fn parse_number(text: &str, what: &str) -> Result<f64> {
-    let t = text.trim();
-    let value = if let Some((p, q)) = t.split_once('/') {
-        let p: f64 = p.trim().parse().map_err(|_| anyhow!("{what} {text:?}: {p:?} is not a number"))?;
-        let q: f64 = q.trim().parse().map_err(|_| anyhow!("{what} {text:?}: {q:?} is not a number"))?;
-        p / q
-    } else {
-        t.parse().map_err(|_| anyhow!("{what} {text:?} is not a number"))?
-    };
-    if !(value.is_finite() && value > 0.0) {
-        bail!("{what} {text:?}: must be a positive finite number");
-    }
-    Ok(value)
-}
-
-/// Parses `A:B:N`.
+/// Parses `A:B:N` into the sweep's aspect ratios.
 fn parse_range(text: &str, spacing: Spacing) -> Result<Vec<f64>> {
-    let parts: Vec<&str> = text.split(':').collect();
-    if parts.len() != 3 {
-        bail!("--aspect-range {text:?}: expected A:B:N (e.g. 1/100:100:2000)");
+    let range =
+        Range::parse(text, 10_000_000, "1/100:100:2000").map_err(|e| anyhow!("--aspect-range: {e}"))?;
+    if range.start <= 0.0 {
+        bail!("--aspect-range {text:?}: the aspect ratios must be positive");
     }
-    let a = parse_number(parts[0], "--aspect-range start")?;
-    let b = parse_number(parts[1], "--aspect-range end")?;
-    let n: usize = parts[2]
-        .trim()
-        .parse()
-        .map_err(|_| anyhow!("--aspect-range {text:?}: N = {:?} is not a count", parts[2]))?;
-    if n < 2 {
-        bail!("--aspect-range {text:?}: N must be at least 2");
-    }
-    if n > 10_000_000 {
-        bail!("--aspect-range {text:?}: N = {n} is too many points");
-    }
-    if a >= b {
-        bail!("--aspect-range {text:?}: the start must be below the end");
-    }
-    Ok((0..n)
-        .map(|i| {
-            let s = i as f64 / (n - 1) as f64;
-            match spacing {
-                Spacing::Linear => a + (b - a) * s,
-                Spacing::Log => a * (b / a).powf(s),
-            }
-        })
-        .collect())
+    Ok(match spacing {
+        Spacing::Linear => range.linear(),
+        Spacing::Log => range.log(),
+    })
 }
 
 fn compute(body: &Body, lattice: &AnyLattice, x: f64) -> Result<Point> {
@@ -270,7 +236,7 @@ pub fn run(args: LatticeArgs) -> Result<ExitCode> {
         return sweep(&args, &body, kind, &lattice, &xs, spacing, start);
     }
     let x = match (&args.aspect, body.has_aspect()) {
-        (Some(a), true) => parse_number(a, "--aspect")?,
+        (Some(a), true) => parse_positive(a, "--aspect")?,
         (None, true) => bail!("{} needs --aspect X or --aspect-range A:B:N", body.name()),
         (Some(_), false) => bail!(
             "--aspect applies to ellipse, rectangle and spheroid; a shape file fixes its own shape (use --set to change its parameter)"
@@ -335,7 +301,16 @@ fn sweep(
     spacing: Spacing,
     start: Instant,
 ) -> Result<ExitCode> {
-    let points: Vec<Point> = xs.par_iter().map(|&x| compute(body, lattice, x)).collect::<Result<_>>()?;
+    seeds::install_stop_handler();
+    let bar = Bar::new(xs.len() as u64, "aspect ratios");
+    let computed = run_items(xs, &bar, |&x| compute(body, lattice, x));
+    bar.finish();
+    if seeds::stop_requested() {
+        let done = computed.iter().filter(|p| p.is_some()).count();
+        println!("interrupted after {done} of {} aspect ratios: nothing written", xs.len());
+        return Ok(seeds::stopped_exit_code());
+    }
+    let points: Vec<Point> = computed.into_iter().flatten().collect::<Result<_>>()?;
     // Local maxima and minima of the sampled curve, refined between their neighbours.
     let mut brackets = Vec::new();
     for i in 1..points.len().saturating_sub(1) {
@@ -346,13 +321,17 @@ fn sweep(
             brackets.push((false, xs[i - 1], xs[i + 1]));
         }
     }
-    let singular: Vec<Singular> = brackets
-        .par_iter()
-        .map(|&(is_max, lo, hi)| {
-            let point = golden(body, lattice, lo, hi, is_max, spacing)?;
-            Ok(Singular { kind: if is_max { "max" } else { "min" }, point })
-        })
-        .collect::<Result<_>>()?;
+    let bar = Bar::new(brackets.len() as u64, "extrema");
+    let refined = run_items(&brackets, &bar, |&(is_max, lo, hi)| {
+        let point = golden(body, lattice, lo, hi, is_max, spacing)?;
+        Ok(Singular { kind: if is_max { "max" } else { "min" }, point })
+    });
+    bar.finish();
+    if seeds::stop_requested() {
+        println!("interrupted while refining the extrema: nothing written");
+        return Ok(seeds::stopped_exit_code());
+    }
+    let singular: Vec<Singular> = refined.into_iter().flatten().collect::<Result<_>>()?;
 
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let mut csv = String::new();
@@ -380,7 +359,7 @@ fn sweep(
     }
     let sing_path = args.out.join("singular.csv");
     write_atomic(&sing_path, sing.as_bytes())?;
-    let svg = plot(body, kind, &points, &singular, spacing == Spacing::Log);
+    let svg = lattice_plot(&plot_of(body, kind, &points, &singular, spacing == Spacing::Log));
     let svg_path = args.out.join("lattice.svg");
     write_atomic(&svg_path, svg.as_bytes())?;
     let elapsed = start.elapsed().as_secs_f64();
@@ -465,149 +444,36 @@ fn golden(
     Ok(if score(&pc) >= score(&pd) { pc } else { pd })
 }
 
-/// An SVG plot in the style of the paper's Figs. 2 and 4: φ(X) above, the
-/// orientation below; local maxima (red crosses) and minima (blue circles).
-fn plot(body: &Body, kind: LatticeKind, points: &[Point], singular: &[Singular], log_x: bool) -> String {
-    let (w, h) = (900.0, 640.0);
-    let (left, right) = (80.0, 870.0);
-    let (top1, bot1) = (40.0, 400.0);
-    let (top2, bot2) = (450.0, 590.0);
-    let xs: Vec<f64> = points.iter().map(|p| if log_x { p.aspect.log10() } else { p.aspect }).collect();
-    let (x0, x1) = (xs[0], xs[xs.len() - 1]);
-    let mut refs: Vec<(f64, &str)> = Vec::new();
-    match body {
-        Body::Ellipse => refs.push((PI / 12f64.sqrt(), "π/√12")),
-        Body::Rectangle => refs.push((1.0, "1")),
-        Body::Spheroid => {
-            refs.push((PI / 18f64.sqrt(), "π/√18"));
-            refs.push((PI / 6.0, "π/6"));
-        }
-        Body::File { .. } => {}
-    }
-    let lo = points.iter().map(|p| p.phi).fold(f64::INFINITY, f64::min);
-    let hi = points.iter().map(|p| p.phi).chain(refs.iter().map(|r| r.0)).fold(f64::NEG_INFINITY, f64::max);
-    let pad = 0.05 * (hi - lo).max(1e-6);
-    let (y0, y1) = (lo - pad, hi + pad);
-    let sx = |x: f64| left + (x - x0) / (x1 - x0) * (right - left);
-    let sy = |y: f64| bot1 - (y - y0) / (y1 - y0) * (bot1 - top1);
-    let omax = if body.dim() == 2 { 180.0 } else { 90.0 };
-    let so = |o: f64| bot2 - o / omax * (bot2 - top2);
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(s, r#"<rect width="{w}" height="{h}" fill="white"/>"#);
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{} on the {} lattice: densest φ(X), one body per site</text>"#,
-        0.5 * (left + right),
-        xml(body.name()),
-        kind.name()
-    );
-    for (t, b) in [(top1, bot1), (top2, bot2)] {
-        let _ = writeln!(
-            s,
-            r#"<rect x="{left}" y="{t}" width="{}" height="{}" fill="none" stroke="black"/>"#,
-            right - left,
-            b - t
-        );
-    }
-    // X ticks.
-    let ticks: Vec<(f64, String)> = if log_x {
-        (x0.floor() as i64..=x1.ceil() as i64)
-            .map(|e| e as f64)
-            .filter(|&e| e >= x0 - 1e-9 && e <= x1 + 1e-9)
-            .map(|e| (e, format!("10^{e}")))
-            .collect()
-    } else {
-        nice_ticks(x0, x1).into_iter().map(|t| (t, trim(t))).collect()
+/// What the plot shows of a sweep.
+fn plot_of(
+    body: &Body,
+    kind: LatticeKind,
+    points: &[Point],
+    singular: &[Singular],
+    log_x: bool,
+) -> LatticePlot {
+    let curve = |p: &Point| CurvePoint {
+        aspect: p.aspect,
+        phi: p.phi,
+        orientation_deg: p.orientation_deg(),
+        contacts: p.contacts.len(),
     };
-    for (t, label) in &ticks {
-        let x = sx(*t);
-        for (_, b) in [(top1, bot1), (top2, bot2)] {
-            let _ =
-                writeln!(s, r#"<line x1="{x:.2}" y1="{b}" x2="{x:.2}" y2="{}" stroke="black"/>"#, b + 5.0);
-            let _ = writeln!(s, r#"<text x="{x:.2}" y="{}" text-anchor="middle">{label}</text>"#, b + 18.0);
-        }
+    let references = match body {
+        Body::Ellipse => vec![(PI / 12f64.sqrt(), "π/√12")],
+        Body::Rectangle => vec![(1.0, "1")],
+        Body::Spheroid => vec![(PI / 18f64.sqrt(), "π/√18"), (PI / 6.0, "π/6")],
+        Body::File { .. } => Vec::new(),
+    };
+    LatticePlot {
+        body: body.name().to_string(),
+        lattice: kind.name().to_string(),
+        planar: body.dim() == 2,
+        points: points.iter().map(curve).collect(),
+        extrema: singular
+            .iter()
+            .map(|s| Extremum { is_max: s.kind == "max", point: curve(&s.point) })
+            .collect(),
+        references,
+        log_x,
     }
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="{}" text-anchor="middle">aspect ratio X{}</text>"#,
-        0.5 * (left + right),
-        bot2 + 38.0,
-        if log_x { " (log scale)" } else { "" }
-    );
-    y_ticks(&mut s, y0, y1, left, sy);
-    let _ = writeln!(
-        s,
-        r#"<text x="20" y="{}" transform="rotate(-90 20 {})" text-anchor="middle">φ</text>"#,
-        0.5 * (top1 + bot1),
-        0.5 * (top1 + bot1)
-    );
-    for o in [0.0, omax / 2.0, omax] {
-        let y = so(o);
-        let _ = writeln!(s, r#"<text x="{}" y="{:.2}" text-anchor="end">{o}°</text>"#, left - 8.0, y + 4.0);
-    }
-    let _ = writeln!(
-        s,
-        r#"<text x="20" y="{}" transform="rotate(-90 20 {})" text-anchor="middle">{}</text>"#,
-        0.5 * (top2 + bot2),
-        0.5 * (top2 + bot2),
-        if body.dim() == 2 { "ω" } else { "axis polar angle" }
-    );
-    for (v, label) in &refs {
-        let y = sy(*v);
-        let _ = writeln!(
-            s,
-            r#"<line x1="{left}" y1="{y:.2}" x2="{right}" y2="{y:.2}" stroke="gray" stroke-dasharray="5,4"/><text x="{}" y="{:.2}" fill="gray">{label}</text>"#,
-            right - 40.0,
-            y - 4.0
-        );
-    }
-    let path: Vec<String> =
-        points.iter().zip(&xs).map(|(p, &x)| format!("{:.2},{:.2}", sx(x), sy(p.phi))).collect();
-    let _ = writeln!(
-        s,
-        r##"<polyline points="{}" fill="none" stroke="#1f4fbf" stroke-width="1.3"/>"##,
-        path.join(" ")
-    );
-    for (p, &x) in points.iter().zip(&xs) {
-        let _ = writeln!(
-            s,
-            r##"<circle cx="{:.2}" cy="{:.2}" r="1.2" fill="#1f4fbf"/>"##,
-            sx(x),
-            so(p.orientation_deg())
-        );
-    }
-    for sg in singular {
-        let x = sx(if log_x { sg.point.aspect.log10() } else { sg.point.aspect });
-        let y = sy(sg.point.phi);
-        if sg.kind == "max" {
-            let _ = writeln!(
-                s,
-                r##"<path d="M{:.2},{:.2}l8,8m0,-8l-8,8" stroke="#c00" stroke-width="1.5"><title>max X={} φ={} contacts={}</title></path>"##,
-                x - 4.0,
-                y - 4.0,
-                sg.point.aspect,
-                sg.point.phi,
-                sg.point.contacts.len()
-            );
-        } else {
-            let _ = writeln!(
-                s,
-                r##"<circle cx="{x:.2}" cy="{y:.2}" r="3.5" fill="none" stroke="#080" stroke-width="1.3"><title>min X={} φ={} contacts={}</title></circle>"##,
-                sg.point.aspect,
-                sg.point.phi,
-                sg.point.contacts.len()
-            );
-        }
-    }
-    let _ = writeln!(
-        s,
-        r##"<text x="{left}" y="{}" fill="#444">red ×: local maxima, green ○: local minima (golden-section refined); lower panel: optimal orientation</text>"##,
-        h - 8.0
-    );
-    s.push_str("</svg>\n");
-    s
 }

@@ -1,9 +1,16 @@
-//! `densest check [NAME ...] [--quick]`: runs the reference cases of
-//! `tests/check.toml` and compares each best density with its tabulated
-//! value from the project's copy of the seed tables.
+//! `densest check [NAME ...] [--quick] [--cases FILE]`: runs the reference
+//! cases (`tests/check.toml`, compiled in) and compares each best density
+//! with its tabulated value from the project's copy of the seed tables.
+//!
+//! The built-in cases run the built-in copies of their run files, so an
+//! installed binary checks itself anywhere. Cases from another file
+//! (`--cases`, or `DENSEST_CHECK_CASES`) name run files relative to the
+//! working directory, falling back to the built-in copies.
 
-use crate::cmd_run::{best_of, install_interrupt_handler, plan, run_seeds, seed_bar};
+use crate::data;
+use crate::input::run_file::plan;
 use crate::reference;
+use crate::seeds::{self, Bar, best_of, run_asc_seeds};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use serde::Deserialize;
@@ -19,9 +26,9 @@ pub struct CheckArgs {
     /// Only the quick subset that CI runs.
     #[arg(long)]
     quick: bool,
-    /// The case file.
-    #[arg(long, default_value = "tests/check.toml")]
-    cases: PathBuf,
+    /// A case file to use instead of the built-in cases (also: DENSEST_CHECK_CASES).
+    #[arg(long, value_name = "FILE")]
+    cases: Option<PathBuf>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -60,9 +67,14 @@ const ROUNDING_SLACK: f64 = 1e-11;
 
 /// Runs the selected cases; exits 1 if any misses.
 pub fn run(args: CheckArgs) -> Result<ExitCode> {
-    let name = args.cases.display().to_string();
-    let text =
-        std::fs::read_to_string(&args.cases).with_context(|| format!("{name}: cannot read the case file"))?;
+    let (name, text, builtin) = match &args.cases {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("{}: cannot read the case file", path.display()))?;
+            (path.display().to_string(), text, false)
+        }
+        None => data::check_cases()?,
+    };
     let cases: Cases = toml::from_str(&text).map_err(|e| anyhow!("{name}: {e}"))?;
     for wanted in &args.names {
         if !cases.case.iter().any(|c| &c.name == wanted) {
@@ -75,7 +87,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         .iter()
         .filter(|c| if args.names.is_empty() { !args.quick || c.quick } else { args.names.contains(&c.name) })
         .collect();
-    install_interrupt_handler();
+    seeds::install_stop_handler();
     println!(
         "{:<26} {:>15} {:>15} {:>11} {:>9} {:>7}  result",
         "case", "found phi", "tabulated phi", "difference", "tolerance", "seconds"
@@ -85,11 +97,11 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         let entry = reference::find(&case.reference)?;
         let tab =
             entry.value().ok_or_else(|| anyhow!("reference {} has no numeric value", case.reference))?;
-        let plan = plan(&resolve(&case.run), &[], None, Some(case.seeds))?;
+        let plan = plan(&resolve(&case.run, builtin), &[], None, Some(case.seeds))?;
         let t0 = Instant::now();
-        let bar = seed_bar(plan.seeds);
-        let results = run_seeds(&plan, None, Some(tab), &bar);
-        bar.finish_and_clear();
+        let bar = Bar::new(plan.seeds, "seeds");
+        let results = run_asc_seeds(&plan, None, Some(tab), &bar);
+        bar.finish();
         let found = best_of(&results).outcome.phi;
         let diff = found - tab;
         let ok = match case.kind {
@@ -116,6 +128,10 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
                 "MISS"
             }
         );
+        if seeds::stop_requested() {
+            println!("interrupted: the cases after {} were not run", case.name);
+            return Ok(seeds::stopped_exit_code());
+        }
     }
     if misses > 0 {
         println!("{misses} case(s) missed");
@@ -124,7 +140,31 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Run files are named relative to the workspace root.
-fn resolve(p: &Path) -> PathBuf {
-    if p.exists() { p.to_path_buf() } else { Path::new(env!("CARGO_MANIFEST_DIR")).join(p) }
+/// Where a case's run file is read: among the built-in copies for the
+/// built-in cases; else the path as given, or its built-in copy when there
+/// is no such file.
+fn resolve(p: &Path, builtin: bool) -> PathBuf {
+    let copy = data::builtin_path(&p.to_string_lossy());
+    if builtin || (!p.exists() && data::builtin(&copy).is_some()) { copy } else { p.to_path_buf() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every built-in case names a built-in run file (with its shape), a
+    /// tabulated value, and a positive seed count.
+    #[test]
+    fn built_in_cases_run_from_built_in_files() {
+        let (_, text, builtin) = data::check_cases().unwrap();
+        assert!(builtin);
+        let cases: Cases = toml::from_str(&text).unwrap();
+        assert!(cases.case.iter().any(|c| c.quick));
+        for case in &cases.case {
+            let path = resolve(&case.run, true);
+            assert!(data::builtin(&path).is_some(), "{}", case.name);
+            plan(&path, &[], None, Some(case.seeds)).unwrap();
+            assert!(reference::find(&case.reference).unwrap().value().is_some(), "{}", case.name);
+        }
+    }
 }

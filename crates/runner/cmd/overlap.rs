@@ -1,6 +1,6 @@
 //! `densest overlap A.toml B.toml --poses FILE [--bench R]`.
 
-use crate::shape_file::load_shape;
+use crate::input::shape_file::load_shape;
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use densest_shapes::{Pose, overlaps};

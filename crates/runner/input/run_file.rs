@@ -1,9 +1,12 @@
 //! Run files (`runs/*.toml`): a shape file, a basis size, seeds and the
 //! search schedule, so that a published run can be repeated by name.
 
-use crate::shape_file::{LoadedShape, line_of, load_shape};
+use crate::input::packing_file::read as read_packing;
+use crate::input::shape_file::{LoadedShape, line_of, load_shape, parse_sets, parse_shape};
+use crate::input::{Kind, exists, expect_kind, read_toml};
+use crate::reference;
 use anyhow::{Result, anyhow, bail};
-use densest_asc::{FineTune, Schedule, Stage, StartKind};
+use densest_asc::{FineTune, Packing, Schedule, Stage, StartKind};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -52,6 +55,9 @@ pub struct StartSpec {
 #[derive(Debug, Deserialize, Clone)]
 #[serde(deny_unknown_fields)]
 pub struct RunFile {
+    /// `"run"` when given (see [`crate::input::Kind`]).
+    #[serde(rename = "kind")]
+    _kind: Option<String>,
     /// Shape file, relative to the run file.
     shape: toml::Spanned<PathBuf>,
     /// Parameter overrides of the shape file.
@@ -200,13 +206,20 @@ fn apply_stage(stage: &mut Stage, spec: &StageSpec, file: &str, table: &str) -> 
 
 /// Reads a run file.
 pub fn load_run(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
+    let (kind, text) = read_toml(path)?;
+    expect_kind(path, kind, &[Kind::Run])?;
+    parse_run(path, &text, sets)
+}
+
+/// Builds the plan of a run file from its text (`path` names it and
+/// anchors its relative paths).
+pub fn parse_run(path: &Path, text: &str, sets: &[(String, f64)]) -> Result<RunPlan> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("{name}: cannot read the run file: {e}"))?;
-    let run: RunFile = toml::from_str(&text).map_err(|e| anyhow!("{name}: {}", e.to_string().trim_end()))?;
+    let run: RunFile = toml::from_str(text).map_err(|e| anyhow!("{name}: {}", e.to_string().trim_end()))?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let shape_path = dir.join(run.shape.get_ref());
-    if !shape_path.exists() {
-        let line = line_of(&text, run.shape.span().start);
+    if !exists(&shape_path) {
+        let line = line_of(text, run.shape.span().start);
         bail!("{name}: line {line}: shape file {} does not exist", shape_path.display());
     }
     let mut all_sets: Vec<(String, f64)> = run.set.iter().map(|(k, v)| (k.clone(), *v)).collect();
@@ -266,9 +279,9 @@ pub fn load_run(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
     })
 }
 
-/// A bare shape file run with the defaults.
-pub fn plan_for_shape(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
-    let shape = load_shape(path, sets)?;
+/// A bare shape file run with the defaults, from its text.
+pub fn plan_for_shape(path: &Path, text: &str, sets: &[(String, f64)]) -> Result<RunPlan> {
+    let shape = parse_shape(text, path, sets)?;
     Ok(RunPlan {
         reference: shape.reference.clone(),
         shape,
@@ -281,11 +294,44 @@ pub fn plan_for_shape(path: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
     })
 }
 
-/// Whether a TOML file is a shape file (it names a family) rather than a
-/// run file.
-pub fn is_shape_file(path: &Path) -> Result<bool> {
-    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("{}: cannot read: {e}", path.display()))?;
-    let table: toml::Table =
-        toml::from_str(&text).map_err(|e| anyhow!("{}: {}", path.display(), e.to_string().trim_end()))?;
-    Ok(table.contains_key("family"))
+/// The plan of a run file, or of a shape file run with the defaults, from
+/// the file's kind and text, with the shape parameters overridden by `sets`.
+pub fn plan_from_text(path: &Path, kind: Kind, text: &str, sets: &[(String, f64)]) -> Result<RunPlan> {
+    expect_kind(path, kind, &[Kind::Run, Kind::Shape])?;
+    if kind == Kind::Shape { plan_for_shape(path, text, sets) } else { parse_run(path, text, sets) }
+}
+
+/// Loads the plan from a run or shape file with the command-line overrides
+/// (`--set`, `--basis`, `--seeds`).
+pub fn plan(path: &Path, sets: &[String], basis: Option<usize>, seeds: Option<u64>) -> Result<RunPlan> {
+    let sets = parse_sets(sets)?;
+    let (kind, text) = read_toml(path)?;
+    let mut plan = plan_from_text(path, kind, &text, &sets)?;
+    if !sets.is_empty() {
+        // The file's reference belongs to its own parameters, not the overridden ones.
+        plan.reference = reference::lookup(&plan.shape.family, &plan.shape.params)?.map(|e| e.id);
+    }
+    if let Some(b) = basis {
+        plan.basis = b;
+    }
+    if let Some(s) = seeds {
+        plan.seeds = s;
+    }
+    if plan.basis == 0 {
+        bail!("{}: basis must be at least 1", path.display());
+    }
+    if plan.seeds == 0 {
+        bail!("{}: seeds must be at least 1", path.display());
+    }
+    Ok(plan)
+}
+
+/// The plan's given start packing, checked against its basis size.
+pub fn load_start(plan: &RunPlan) -> Result<Option<Packing>> {
+    let Some(path) = &plan.start else { return Ok(None) };
+    let (_, p) = read_packing(path)?.to_packing(&path.display().to_string())?;
+    if p.len() != plan.basis {
+        bail!("{}: the start packing has {} particles but basis is {}", path.display(), p.len(), plan.basis);
+    }
+    Ok(Some(p))
 }

@@ -1,6 +1,6 @@
 //! `densest shape FILE [--set key=value] [--json]`.
 
-use crate::shape_file::{edge_to_spec, load_shape, parse_sets};
+use crate::input::shape_file::{edge_to_spec, load_shape, parse_sets};
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;

@@ -14,6 +14,9 @@ use toml::Spanned;
 #[derive(Debug, Deserialize, Clone)]
 #[serde(deny_unknown_fields)]
 pub struct ShapeFile {
+    /// `"shape"` when given (see [`crate::input::Kind`]).
+    #[serde(rename = "kind")]
+    pub _kind: Option<String>,
     /// Display name.
     pub name: Option<String>,
     /// Family: regular_polygon, fat_cross, curved_triangle, moon or custom.
@@ -154,7 +157,7 @@ pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, f64)>> {
 
 /// Reads and builds a shape file, applying `--set` overrides.
 pub fn load_shape(path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::input::read_text(path)
         .with_context(|| format!("{}: cannot read the shape file", path.display()))?;
     parse_shape(&text, path, sets)
 }

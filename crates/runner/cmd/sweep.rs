@@ -15,15 +15,14 @@
 //! atomically, so a rerun after a crash or `kill -9` skips finished points
 //! and redoes only the one that was cut short.
 
-use crate::cmd_run::{
-    INTERRUPTED, best_of, install_interrupt_handler, load_start, run_seeds, seed_bar, write_outputs,
-};
-use crate::packing_file::{PackingJson, write_atomic};
-use crate::picture;
-use crate::plot::{Series, Tabulated, sweep_plot};
+use crate::input::packing_file::PackingJson;
+use crate::input::run_file::{RunPlan, load_run, load_start, plan_from_text};
+use crate::input::sweep_file::{PointValue, SweepSpec, check_basis, from_command_line, parse_sweep};
+use crate::input::{Kind, read_toml};
+use crate::output::{write_atomic, write_packing};
 use crate::reference;
-use crate::run_file::{RunPlan, is_shape_file, load_run, plan_for_shape};
-use crate::sweep_file::{PointValue, SweepSpec, check_basis, from_command_line, is_sweep_file, load_sweep};
+use crate::render::{self, Series, Tabulated, sweep_plot};
+use crate::seeds::{self, Bar, best_of, run_asc_seeds};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use densest_asc::Packing;
@@ -31,7 +30,6 @@ use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 /// Arguments of `densest sweep`.
@@ -115,18 +113,19 @@ const RESULT: &str = "result.json";
 /// Runs `densest sweep`.
 pub fn run(args: SweepArgs) -> Result<ExitCode> {
     if let Some(point) = &args.point {
-        install_interrupt_handler();
+        seeds::install_stop_handler();
         return Ok(match run_point(point)? {
             Some(_) => ExitCode::SUCCESS,
-            None => ExitCode::from(130),
+            None => seeds::stopped_exit_code(),
         });
     }
     if let Some(dir) = &args.collect {
         return collect(dir, true);
     }
     let file = args.file.as_ref().expect("clap requires a mode");
-    let mut spec = if is_sweep_file(file)? {
-        let mut spec = load_sweep(file)?;
+    let (kind, text) = read_toml(file)?;
+    let mut spec = if kind == Kind::Sweep {
+        let mut spec = parse_sweep(file, &text)?;
         if !args.params.is_empty() {
             let cli = from_command_line(&spec.base, &args.params, &[], None)?;
             for (key, values) in cli.params {
@@ -160,7 +159,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     }
     let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(name));
     let points = prepare(&spec, &dir)?;
-    install_interrupt_handler();
+    seeds::install_stop_handler();
     let t0 = Instant::now();
     let total = points.len();
     for (i, point) in points.iter().enumerate() {
@@ -174,7 +173,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
             None => {
                 println!("[{}/{total}] {label}: interrupted (rerun the same command to go on)", i + 1);
                 collect(&dir, false)?;
-                return Ok(ExitCode::from(130));
+                return Ok(seeds::stopped_exit_code());
             }
         }
     }
@@ -193,10 +192,8 @@ fn summary(r: &PointResult) -> String {
 /// Writes (or checks) the sweep directory: inputs, workflow, one directory
 /// per point with its value file. Returns the point directories in order.
 fn prepare(spec: &SweepSpec, dir: &Path) -> Result<Vec<PathBuf>> {
-    let base_is_shape = is_shape_file(&spec.base)?;
-    let plan_of = |sets: &[(String, f64)]| {
-        if base_is_shape { plan_for_shape(&spec.base, sets) } else { load_run(&spec.base, sets) }
-    };
+    let (kind, text) = read_toml(&spec.base)?;
+    let plan_of = |sets: &[(String, f64)]| plan_from_text(&spec.base, kind, &text, sets);
     let plan = plan_of(&[])?;
     let points = spec.points(plan.basis, plan.seeds);
     // Every point must build before anything is written or run.
@@ -250,8 +247,8 @@ fn prepare(spec: &SweepSpec, dir: &Path) -> Result<Vec<PathBuf>> {
 /// start packing) renamed beside it, or the shape file alone.
 fn input_copies(base: &Path) -> Result<Vec<(&'static str, String)>> {
     let name = base.display().to_string();
-    let text = std::fs::read_to_string(base).with_context(|| format!("{name}: cannot read"))?;
-    if is_shape_file(base)? {
+    let (kind, text) = read_toml(base)?;
+    if kind == Kind::Shape {
         return Ok(vec![("shape.toml", text)]);
     }
     // Validate it as a run file first, so errors name the original file.
@@ -279,7 +276,9 @@ fn input_copies(base: &Path) -> Result<Vec<(&'static str, String)>> {
 /// The base plan of a sweep directory's inputs, with parameter overrides.
 fn base_plan(inputs: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
     let run = inputs.join("run.toml");
-    if run.exists() { load_run(&run, sets) } else { plan_for_shape(&inputs.join("shape.toml"), sets) }
+    let path = if run.exists() { run } else { inputs.join("shape.toml") };
+    let (kind, text) = read_toml(&path)?;
+    plan_from_text(&path, kind, &text, sets)
 }
 
 /// row's `workflow.toml`: one action running this `densest` on each point.
@@ -332,15 +331,15 @@ fn run_point(pdir: &Path) -> Result<Option<PointResult>> {
     let entry = reference::lookup(&plan.shape.family, &plan.shape.params)?;
     let start = load_start(&plan)?;
     let t0 = Instant::now();
-    let bar = seed_bar(plan.seeds);
-    let results = run_seeds(&plan, start.as_ref(), entry.as_ref().and_then(|e| e.value()), &bar);
-    bar.finish_and_clear();
+    let bar = Bar::new(plan.seeds, "seeds");
+    let results = run_asc_seeds(&plan, start.as_ref(), entry.as_ref().and_then(|e| e.value()), &bar);
+    bar.finish();
     let best = best_of(&results);
     let shape = &plan.shape.shape;
     let mut json =
         PackingJson::new(&best.outcome.best, shape, &plan.shape.family, &plan.shape.params, Some(best.seed));
-    json.interrupted = INTERRUPTED.load(Ordering::SeqCst) || best.outcome.interrupted;
-    write_outputs(pdir, &json, shape, &best.outcome.best)?;
+    json.interrupted = seeds::stop_requested() || best.outcome.interrupted;
+    write_packing(pdir, &json, shape, &best.outcome.best)?;
     if json.interrupted {
         return Ok(None);
     }
@@ -486,12 +485,13 @@ fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
     if !done.is_empty() {
         let svg = sweep_plot(&info.title, &x_key, &series, &tabulated);
         write_atomic(&dir.join("sweep.svg"), svg.as_bytes())?;
-        write_atomic(&dir.join("sweep.png"), &picture::png(&svg)?)?;
+        write_atomic(&dir.join("sweep.png"), &render::png(&svg)?)?;
     }
     let mut packings: Vec<(densest_shapes::Shape, Packing, String)> = Vec::new();
     for (p, r) in &done {
         let path = p.join("best.json");
-        let (shape, packing) = crate::packing_file::read(&path)?.to_packing(&path.display().to_string())?;
+        let (shape, packing) =
+            crate::input::packing_file::read(&path)?.to_packing(&path.display().to_string())?;
         let params: Vec<String> = r.value.params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
         packings.push((
             shape,
@@ -501,9 +501,9 @@ fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
     }
     if !packings.is_empty() {
         let panels: Vec<_> = packings.iter().map(|(s, p, c)| (s, p, c.clone())).collect();
-        let sheet = picture::contact_sheet(&panels, 4, 320.0);
+        let sheet = render::packing::contact_sheet(&panels, 4, 320.0);
         write_atomic(&dir.join("contact_sheet.svg"), sheet.as_bytes())?;
-        write_atomic(&dir.join("contact_sheet.png"), &picture::png(&sheet)?)?;
+        write_atomic(&dir.join("contact_sheet.png"), &render::png(&sheet)?)?;
     }
     if report {
         for (_, r) in &done {

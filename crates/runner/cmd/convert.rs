@@ -1,6 +1,7 @@
 //! `densest convert PACKING.json --gsd OUT.gsd`: a packing file as GSD.
 
-use crate::{gsd_export, packing_file};
+use crate::gsd_export;
+use crate::input::packing_file;
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;

@@ -2,7 +2,7 @@
 //! predicate, recomputes φ, counts the contacts and measures the smallest
 //! gap between the pairs that do not touch.
 
-use crate::packing_file::read;
+use crate::input::packing_file::read;
 use anyhow::Result;
 use clap::Args;
 use densest_asc::Neighbourhood;

@@ -1,7 +1,7 @@
 //! The packing JSON format (DESIGN §5): self-contained, so anyone can
 //! re-check a packing with nothing but the file.
 
-use crate::shape_file::{EdgeSpec, edge_from_spec, edge_to_spec};
+use crate::input::shape_file::{EdgeSpec, edge_from_spec, edge_to_spec};
 use anyhow::{Context, Result, anyhow, bail};
 use densest_asc::Packing;
 use densest_shapes::{Edge, Shape, Vec2};
@@ -138,18 +138,6 @@ impl PackingJson {
 
 /// Reads a packing file.
 pub fn read(path: &Path) -> Result<PackingJson> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let text = crate::input::read_text(path).with_context(|| format!("{}: cannot read", path.display()))?;
     serde_json::from_str(&text).map_err(|e| anyhow!("{}: {e}", path.display()))
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file in the same
-/// directory, then a rename, so a reader never sees half a file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create directory", dir.display()))?;
-    let name = path.file_name().ok_or_else(|| anyhow!("{}: not a file path", path.display()))?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
-    std::fs::write(&tmp, bytes).with_context(|| format!("{}: cannot write", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot rename into place", path.display()))?;
-    Ok(())
 }

@@ -14,7 +14,8 @@
 //! w = [0.1, 0.2, 0.3]                  # a list, one number, or "A:B:N"
 //! ```
 
-use crate::shape_file::line_of;
+use crate::input::numbers::{Range, is_range, parse_list};
+use crate::input::shape_file::line_of;
 use anyhow::{Result, anyhow, bail};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -89,6 +90,9 @@ enum BasisSpec {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SweepFile {
+    /// `"sweep"` when given (see [`crate::input::Kind`]).
+    #[serde(rename = "kind")]
+    _kind: Option<String>,
     title: Option<String>,
     run: Option<Spanned<PathBuf>>,
     shape: Option<Spanned<PathBuf>>,
@@ -97,22 +101,13 @@ struct SweepFile {
     param: BTreeMap<String, Spanned<ValuesSpec>>,
 }
 
-/// Whether a TOML file is a sweep file (it has a `[param]` table).
-pub fn is_sweep_file(path: &Path) -> Result<bool> {
-    let text = std::fs::read_to_string(path).map_err(|e| anyhow!("{}: cannot read: {e}", path.display()))?;
-    let table: toml::Table =
-        toml::from_str(&text).map_err(|e| anyhow!("{}: {}", path.display(), e.to_string().trim_end()))?;
-    Ok(table.contains_key("param"))
-}
-
-/// Reads a sweep file.
-pub fn load_sweep(path: &Path) -> Result<SweepSpec> {
+/// Builds a sweep from the text of a sweep file (`path` names it and
+/// anchors its relative paths).
+pub fn parse_sweep(path: &Path, text: &str) -> Result<SweepSpec> {
     let name = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| anyhow!("{name}: cannot read the sweep file: {e}"))?;
     let file: SweepFile =
-        toml::from_str(&text).map_err(|e| anyhow!("{name}: {}", e.to_string().trim_end()))?;
-    let at = |span: std::ops::Range<usize>| format!("{name}: line {}", line_of(&text, span.start));
+        toml::from_str(text).map_err(|e| anyhow!("{name}: {}", e.to_string().trim_end()))?;
+    let at = |span: std::ops::Range<usize>| format!("{name}: line {}", line_of(text, span.start));
     let dir = path.parent().unwrap_or(Path::new("."));
     let base = match (&file.run, &file.shape) {
         (Some(_), Some(_)) => bail!("{name}: give either `run` or `shape`, not both"),
@@ -121,7 +116,7 @@ pub fn load_sweep(path: &Path) -> Result<SweepSpec> {
         }
         (Some(f), None) | (None, Some(f)) => {
             let p = dir.join(f.get_ref());
-            if !p.exists() {
+            if !crate::input::exists(&p) {
                 bail!("{}: file {} does not exist", at(f.span()), p.display());
             }
             p
@@ -169,7 +164,7 @@ pub fn from_command_line(
     basis: &[usize],
     seeds: Option<u64>,
 ) -> Result<SweepSpec> {
-    if !base.exists() {
+    if !crate::input::exists(base) {
         bail!("{}: no such file", base.display());
     }
     if params.is_empty() {
@@ -186,14 +181,8 @@ pub fn from_command_line(
         if parsed.iter().any(|(k, _)| *k == key) {
             bail!("--param {key}: given twice");
         }
-        let list = if values.contains(':') {
-            parse_range(values).map_err(|e| anyhow!("--param {p:?}: {e}"))?
-        } else {
-            values
-                .split(',')
-                .map(|v| parse_number(v).map_err(|e| anyhow!("--param {p:?}: {e}")))
-                .collect::<Result<Vec<f64>>>()?
-        };
+        let list = if is_range(values) { parse_range(values) } else { parse_list(values) }
+            .map_err(|e| anyhow!("--param {p:?}: {e}"))?;
         parsed.push((key.clone(), check_values(&key, list).map_err(|e| anyhow!("--param {p:?}: {e}"))?));
     }
     check_basis(basis).map_err(|e| anyhow!("--basis: {e}"))?;
@@ -286,65 +275,15 @@ fn check_size(spec: &SweepSpec) -> Result<()> {
     Ok(())
 }
 
-/// A number, also as a fraction `p/q`.
-fn parse_number(text: &str) -> Result<f64> {
-    let t = text.trim();
-    let value = match t.split_once('/') {
-        Some((p, q)) => {
-            let p: f64 = p.trim().parse().map_err(|_| anyhow!("{p:?} is not a number"))?;
-            let q: f64 = q.trim().parse().map_err(|_| anyhow!("{q:?} is not a number"))?;
-            p / q
-        }
-        None => t.parse().map_err(|_| anyhow!("{t:?} is not a number"))?,
-    };
-    if !value.is_finite() {
-        bail!("{t:?} is not a finite number");
-    }
-    Ok(value)
-}
-
-/// `A:B:N`: N evenly spaced values from A to B inclusive, rounded to 12
-/// decimals so that labels read like the numbers meant.
+/// `A:B:N` as a sweep's values: rounded to 12 decimals (see
+/// [`Range::linear_rounded`]), at most [`MAX_POINTS`].
 fn parse_range(text: &str) -> Result<Vec<f64>> {
-    let parts: Vec<&str> = text.split(':').collect();
-    if parts.len() != 3 {
-        bail!("range {text:?}: expected A:B:N, e.g. -0.9:0.95:38");
-    }
-    let a = parse_number(parts[0])?;
-    let b = parse_number(parts[1])?;
-    let n: usize =
-        parts[2].trim().parse().map_err(|_| anyhow!("range {text:?}: N = {:?} is not a count", parts[2]))?;
-    if n < 2 {
-        bail!("range {text:?}: N must be at least 2");
-    }
-    if n > MAX_POINTS {
-        bail!("range {text:?}: N = {n} is more than {MAX_POINTS} points");
-    }
-    if a >= b {
-        bail!("range {text:?}: the start must be below the end");
-    }
-    Ok((0..n)
-        .map(|i| {
-            let v = a + (b - a) * i as f64 / (n - 1) as f64;
-            let rounded: f64 = format!("{v:.12}").parse().unwrap_or(v);
-            if rounded == 0.0 { 0.0 } else { rounded }
-        })
-        .collect())
+    Ok(Range::parse(text, MAX_POINTS, "-0.9:0.95:38")?.linear_rounded())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn ranges_are_inclusive_and_round() {
-        let v = parse_range("-0.9:0.95:38").unwrap();
-        assert_eq!(v.len(), 38);
-        assert_eq!(v[0], -0.9);
-        assert_eq!(v[37], 0.95);
-        assert_eq!(v[18], 0.0); // -0.9 + 18 × 0.05, rounded
-        assert!(v.iter().all(|x| format!("{x}").len() <= 6), "{v:?}");
-    }
 
     #[test]
     fn points_are_the_product_of_values_and_basis() {

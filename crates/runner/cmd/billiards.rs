@@ -1,0 +1,434 @@
+//! `densest billiards`: event-driven growing-disk packings (Lubachevsky,
+//! Graham & Stillinger 1997).
+//!
+//! Seeds run in parallel through [`crate::seeds`]; seed `k` draws from
+//! `ChaCha8Rng::seed_from_u64(k)`, so every seed's packing is the same
+//! whatever the thread count. A run file (`runs/billiards_*.toml`) holds the
+//! same options as the flags; flags given on the command line win. SIGINT
+//! or SIGTERM stops every seed where it is; the best packing so far is
+//! reported and written, marked as interrupted.
+
+use crate::input::billiards_file::{Options, Plan, plan};
+use crate::output::write_atomic;
+use crate::render::{self, disks};
+use crate::seeds::{self, Bar, run_items};
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use densest_billiards::{
+    ContactKind, Container, GrainThresholds, Grains, Observer, Packing, Progress, StopReason, pack,
+};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `densest billiards`.
+#[derive(Args, Debug, Default)]
+pub struct BilliardsArgs {
+    /// Run file (TOML) with the options below; flags override it.
+    pub file: Option<PathBuf>,
+    /// The run's options (flags win over the file).
+    #[command(flatten)]
+    pub options: Options,
+    /// Skip the final polishing step.
+    #[arg(long)]
+    pub no_polish: bool,
+    /// Deprecated: the size of the thread pool; use RAYON_NUM_THREADS, as
+    /// for the other commands.
+    #[arg(long, hide = true)]
+    pub threads: Option<usize>,
+    /// Write an SVG picture of the best packing here.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Write best.json, best.svg and best.png into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the result as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Report progress on stderr.
+    #[arg(long, short)]
+    pub verbose: bool,
+}
+
+#[derive(Serialize)]
+struct DiskOut {
+    x: f64,
+    y: f64,
+    r: f64,
+}
+
+#[derive(Serialize)]
+struct ContactOut {
+    i: usize,
+    /// Other disk, or null for a wall.
+    j: Option<usize>,
+    /// Wall index (flat walls in container order; the circle is 0), or null.
+    wall: Option<usize>,
+    gap: f64,
+}
+
+/// Grain statistics of one packing (see `densest_billiards::Packing::grains`).
+#[derive(Serialize, Clone, Copy)]
+struct GrainsOut {
+    /// Fraction of the disks with |ψ6| above the threshold.
+    crystalline_fraction: f64,
+    /// Number of grains of at least `min_grain` disks.
+    grains: usize,
+    /// Mean size of those grains, in disks.
+    mean_size: f64,
+    /// Size of the largest grain, in disks.
+    largest: usize,
+    /// The largest grain over n.
+    largest_fraction: f64,
+}
+
+/// The thresholds of the grain analysis, for the JSON reader.
+#[derive(Serialize)]
+struct GrainDefinition {
+    /// Neighbours: centres closer than this many contact distances.
+    neighbour_cutoff: f64,
+    /// Fewest neighbours of a crystalline disk.
+    min_neighbours: usize,
+    /// |ψ6| a crystalline disk exceeds.
+    psi6_threshold: f64,
+    /// Largest misorientation of neighbours in one grain, degrees.
+    angle_deg: f64,
+    /// Fewest disks of a counted grain.
+    min_grain: usize,
+}
+
+#[derive(Serialize)]
+struct PackingOut {
+    phi: f64,
+    n: usize,
+    container: String,
+    aspect: Option<f64>,
+    seed: u64,
+    rate: f64,
+    disks: Vec<DiskOut>,
+    contacts: usize,
+    rattlers: usize,
+    rattler_ids: Vec<usize>,
+    contact_list: Vec<ContactOut>,
+    contact_tol: f64,
+    min_noncontact_gap: f64,
+    collisions: u64,
+    elapsed_s: f64,
+    polished: bool,
+    phi_dynamics: f64,
+    stop: &'static str,
+    grains: GrainsOut,
+    /// Effective expansion rate over the ordering stretch (see `RateMeter`).
+    effective_rate: Option<f64>,
+    /// Mean r.m.s. speed over the ordering stretch, in units of the speed
+    /// the velocities are rescaled to.
+    heating: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct RunOut {
+    seed: u64,
+    phi: f64,
+    contacts: usize,
+    rattlers: usize,
+    collisions: u64,
+    elapsed_s: f64,
+    polished: bool,
+    grains: GrainsOut,
+    effective_rate: Option<f64>,
+    heating: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct Output {
+    best: PackingOut,
+    runs: Vec<RunOut>,
+    reference: Option<f64>,
+    elapsed_s: f64,
+    grain_definition: GrainDefinition,
+    /// Set when a signal stopped the seeds before they jammed.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    interrupted: bool,
+}
+
+/// Reduced pressure from which on the structure is frozen: the dynamics
+/// then slows the growth below the nominal rate (its `FREEZE_PRESSURE`).
+const FROZEN_PRESSURE: f64 = 1e3;
+
+/// Density from which on the disks order: the hard-disk fluid turns
+/// hexatic and solid at φ ≈ 0.70–0.72. The *ordering stretch* of a run, over
+/// which the effective rate is reported, runs from the window that reaches
+/// this density to the last one below [`FROZEN_PRESSURE`].
+const ORDERING_PHI: f64 = 0.70;
+
+/// The effective expansion rate, measured from the window reports.
+///
+/// In a window of `W` collisions with reduced pressure `Z − 1` (the collision
+/// virial), hard disks of diameter `σ` travel, each, a path
+/// `∫v dt = W σ √(2π) / (2 N (Z − 1))` at r.m.s. speed `v` (Enskog: the
+/// collision rate per disk is `2ρσg(σ)√(πkT)` and `Z − 1 = (π/2)ρσ²g(σ)`).
+/// The effective rate is the diameter growth over that path, `Δσ / ∫v dt`:
+/// `E` itself while the speed stays at its rescaled value, less as the
+/// disks heat up between rescalings. Over a stretch of windows it is
+/// `ΣΔσ / Σ∫v dt`; the heating is `Σ∫v dt / (v₀ ΣΔt)`, `v₀` the rescaled speed.
+#[derive(Default)]
+struct RateMeter {
+    /// Mean spacing √(area / n): the rescaled r.m.s. speed per unit time.
+    spacing: f64,
+    n: f64,
+    last_collisions: u64,
+    last_time: f64,
+    /// Sums over the ordering stretch: diameter growth, path, time.
+    growth: f64,
+    path: f64,
+    time: f64,
+}
+
+impl RateMeter {
+    fn new(container: Container, n: usize) -> RateMeter {
+        RateMeter { spacing: (container.area() / n as f64).sqrt(), n: n as f64, ..RateMeter::default() }
+    }
+
+    /// Takes one window's report; returns its effective rate and heating.
+    fn window(&mut self, p: &Progress) -> Option<(f64, f64)> {
+        let collisions = (p.collisions - self.last_collisions) as f64;
+        let dt = p.time - self.last_time;
+        self.last_collisions = p.collisions;
+        self.last_time = p.time;
+        if !(p.pressure > 0.0 && dt > 0.0 && p.rel_growth.is_finite()) {
+            return None;
+        }
+        // Equal disks: φ = nπR²/area, so R = ℓ √(φ/π).
+        let sigma = 2.0 * self.spacing * (p.phi / std::f64::consts::PI).sqrt();
+        let growth = sigma * p.rel_growth;
+        let path = collisions * sigma * (2.0 * std::f64::consts::PI).sqrt() / (2.0 * self.n * p.pressure);
+        if p.phi >= ORDERING_PHI && p.pressure < FROZEN_PRESSURE {
+            self.growth += growth;
+            self.path += path;
+            self.time += dt;
+        }
+        Some((growth / path, path / (self.spacing * dt)))
+    }
+
+    /// Effective rate and heating over the ordering stretch, if the run had one.
+    fn summary(&self) -> (Option<f64>, Option<f64>) {
+        if self.path > 0.0 {
+            (Some(self.growth / self.path), Some(self.path / (self.spacing * self.time)))
+        } else {
+            (None, None)
+        }
+    }
+}
+
+struct Reporter<'a> {
+    seed: u64,
+    verbose: bool,
+    meter: RateMeter,
+    bar: &'a Bar,
+}
+
+impl Observer for Reporter<'_> {
+    fn progress(&mut self, p: &Progress) -> bool {
+        if seeds::stop_requested() {
+            return false;
+        }
+        self.bar.message(format!("seed {}: φ {:.9}, {} collisions", self.seed, p.phi, p.collisions));
+        let rate = self.meter.window(p);
+        if self.verbose {
+            let (e, heat) = rate.unwrap_or((f64::NAN, f64::NAN));
+            eprintln!(
+                "seed {}: {} collisions, phi {:.12}, growth {:.2e}, t {:.4}, Z {:.3e}, E_eff {:.3e}, heating {:.3}",
+                self.seed, p.collisions, p.phi, p.rel_growth, p.time, p.pressure, e, heat
+            );
+        }
+        true
+    }
+}
+
+/// One seed's outcome.
+struct SeedResult {
+    seed: u64,
+    packing: Packing,
+    elapsed_s: f64,
+    grains: GrainsOut,
+    effective_rate: Option<f64>,
+    heating: Option<f64>,
+}
+
+fn grain_stats(g: &Grains) -> GrainsOut {
+    GrainsOut {
+        crystalline_fraction: g.crystalline_fraction(),
+        grains: g.sizes.len(),
+        mean_size: g.mean_size(),
+        largest: g.largest(),
+        largest_fraction: g.largest_fraction(),
+    }
+}
+
+fn grain_definition() -> GrainDefinition {
+    let t = GrainThresholds::default();
+    GrainDefinition {
+        neighbour_cutoff: t.neighbour_cutoff,
+        min_neighbours: t.min_neighbours,
+        psi6_threshold: t.psi6,
+        angle_deg: t.angle_deg,
+        min_grain: t.min_grain,
+    }
+}
+
+fn stop_name(s: StopReason) -> &'static str {
+    match s {
+        StopReason::Jammed => "jammed",
+        StopReason::CollisionLimit => "collision limit",
+        StopReason::Observer => "observer",
+    }
+}
+
+fn to_out(r: &SeedResult, plan: &Plan) -> PackingOut {
+    let p = &r.packing;
+    let aspect = match p.container {
+        Container::Torus { aspect } | Container::Strip { aspect } => Some(aspect),
+        _ => None,
+    };
+    PackingOut {
+        phi: p.phi,
+        n: p.disks.len(),
+        container: p.container.name().to_string(),
+        aspect,
+        seed: r.seed,
+        rate: plan.params.rate,
+        disks: p.disks.iter().map(|d| DiskOut { x: d.x, y: d.y, r: d.r }).collect(),
+        contacts: p.contacts.len(),
+        rattlers: p.rattlers.len(),
+        rattler_ids: p.rattlers.clone(),
+        contact_list: p
+            .contacts
+            .iter()
+            .map(|c| match c.kind {
+                ContactKind::Pair { j, .. } => ContactOut { i: c.i, j: Some(j), wall: None, gap: c.gap },
+                ContactKind::Wall { wall } => ContactOut { i: c.i, j: None, wall: Some(wall), gap: c.gap },
+                ContactKind::Circle => ContactOut { i: c.i, j: None, wall: Some(0), gap: c.gap },
+            })
+            .collect(),
+        contact_tol: p.contact_tol,
+        min_noncontact_gap: p.min_noncontact_gap,
+        collisions: p.collisions,
+        elapsed_s: r.elapsed_s,
+        polished: p.polished,
+        phi_dynamics: p.phi_dynamics,
+        stop: stop_name(p.stop),
+        grains: r.grains,
+        effective_rate: r.effective_rate,
+        heating: r.heating,
+    }
+}
+
+/// Runs the subcommand.
+pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
+    let plan = plan(args.file.as_deref(), &args.options, args.no_polish)?;
+    seeds::install_stop_handler();
+    let t0 = Instant::now();
+    let seed_list: Vec<u64> = (0..plan.seeds).map(|k| plan.first_seed + k).collect();
+    let bar = Bar::new(plan.seeds, "seeds");
+    let work = || {
+        run_items(&seed_list, &bar, |&seed| -> Result<SeedResult> {
+            let t = Instant::now();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let meter = RateMeter::new(plan.params.container, plan.params.n);
+            let mut rep = Reporter { seed, verbose: args.verbose, meter, bar: &bar };
+            let packing = pack(&plan.params, &mut rng, &mut rep).with_context(|| format!("seed {seed}"))?;
+            let elapsed_s = t.elapsed().as_secs_f64();
+            let (effective_rate, heating) = rep.meter.summary();
+            let grains = grain_stats(&packing.grains());
+            Ok(SeedResult { seed, packing, elapsed_s, grains, effective_rate, heating })
+        })
+    };
+    let results = match args.threads {
+        Some(0) => bail!("--threads must be at least 1"),
+        Some(k) => rayon::ThreadPoolBuilder::new().num_threads(k).build()?.install(work),
+        None => work(),
+    };
+    bar.finish();
+    let interrupted = seeds::stop_requested();
+    let results: Vec<SeedResult> = results.into_iter().flatten().collect::<Result<_>>()?;
+    let best = results
+        .iter()
+        .max_by(|a, b| a.packing.phi.total_cmp(&b.packing.phi).then(b.seed.cmp(&a.seed)))
+        .context("no seed finished")?;
+    let elapsed = t0.elapsed().as_secs_f64();
+    let out = Output {
+        best: to_out(best, &plan),
+        runs: results
+            .iter()
+            .map(|r| RunOut {
+                seed: r.seed,
+                phi: r.packing.phi,
+                contacts: r.packing.contacts.len(),
+                rattlers: r.packing.rattlers.len(),
+                collisions: r.packing.collisions,
+                elapsed_s: r.elapsed_s,
+                polished: r.packing.polished,
+                grains: r.grains,
+                effective_rate: r.effective_rate,
+                heating: r.heating,
+            })
+            .collect(),
+        reference: plan.reference,
+        elapsed_s: elapsed,
+        grain_definition: grain_definition(),
+        interrupted,
+    };
+    let json = serde_json::to_string_pretty(&out)?;
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        write_atomic(&dir.join("best.json"), json.as_bytes())?;
+        let picture = disks::svg(&best.packing);
+        write_atomic(&dir.join("best.svg"), picture.as_bytes())?;
+        write_atomic(&dir.join("best.png"), &render::png(&picture)?)?;
+        let grains = disks::grains_svg(&best.packing, plan.params.rate);
+        write_atomic(&dir.join("best_grains.svg"), grains.as_bytes())?;
+        write_atomic(&dir.join("best_grains.png"), &render::png(&grains)?)?;
+    }
+    if let Some(path) = &args.svg {
+        write_atomic(path, disks::svg(&best.packing).as_bytes())?;
+    }
+    if args.json {
+        println!("{json}");
+    } else {
+        for (r, run) in out.runs.iter().zip(&results) {
+            println!(
+                "seed {:>4}  phi {:.12}  contacts {:>5}  rattlers {:>4}  collisions {:>11}  {:.2} s{}",
+                r.seed,
+                r.phi,
+                r.contacts,
+                r.rattlers,
+                r.collisions,
+                r.elapsed_s,
+                if r.polished { "" } else { "  (not polished)" }
+            );
+            let g = &run.grains;
+            let rate = match (run.effective_rate, run.heating) {
+                (Some(e), Some(h)) => format!("  effective E {e:.3e} (heating {h:.3})"),
+                _ => String::new(),
+            };
+            println!(
+                "           crystalline {:.3}  grains {:>4}  mean {:>7.1}  largest {:>5} ({:.3} of n){rate}",
+                g.crystalline_fraction, g.grains, g.mean_size, g.largest, g.largest_fraction
+            );
+        }
+        println!(
+            "best: seed {}  phi {:.12}  ({} disks, {}, E = {})",
+            out.best.seed, out.best.phi, out.best.n, best.packing.container, plan.params.rate
+        );
+        if let Some(r) = plan.reference {
+            println!("reference phi {r:.12}  difference {:+.3e}", out.best.phi - r);
+        }
+        if interrupted {
+            println!("interrupted: the packings are the seeds' states at the stop");
+        }
+    }
+    Ok(if interrupted { seeds::stopped_exit_code() } else { ExitCode::SUCCESS })
+}

@@ -1,0 +1,118 @@
+//! Input files: which kind a file is, decided in one place, and the readers
+//! of each kind (shape, run, sweep and billiards files, packing files).
+//!
+//! A file's kind is its top-level `kind = "shape" | "run" | "sweep" |
+//! "billiards"` key when it has one; otherwise, as the files written before
+//! that key: a `family` key makes a shape file, a `[param]` table a sweep
+//! file, a `billiards_` file-name prefix a billiards run file, anything else
+//! an ASC run file.
+//!
+//! Files are read through [`read_text`], which also serves the copies
+//! compiled into the binary (paths under [`crate::data::BUILTIN_ROOT`]).
+
+pub mod billiards_file;
+pub mod numbers;
+pub mod packing_file;
+pub mod run_file;
+pub mod shape_file;
+pub mod sweep_file;
+
+use anyhow::{Result, anyhow, bail};
+use std::path::Path;
+
+/// The kinds of TOML input file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A shape file (`shapes/*.toml`).
+    Shape,
+    /// An ASC run file: a shape, basis, seeds and schedule.
+    Run,
+    /// A parameter sweep over a run or shape file.
+    Sweep,
+    /// A billiards (growing disks) run file.
+    Billiards,
+}
+
+impl Kind {
+    /// The value of the `kind` key for this kind.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Shape => "shape",
+            Kind::Run => "run",
+            Kind::Sweep => "sweep",
+            Kind::Billiards => "billiards",
+        }
+    }
+}
+
+/// The text of a file, from the disk or from the built-in copies.
+pub fn read_text(path: &Path) -> std::io::Result<String> {
+    match crate::data::builtin(path) {
+        Some(text) => Ok(text.to_string()),
+        None => std::fs::read_to_string(path),
+    }
+}
+
+/// Whether a file exists, on the disk or among the built-in copies.
+pub fn exists(path: &Path) -> bool {
+    crate::data::builtin(path).is_some() || path.exists()
+}
+
+/// The parsed top-level table of a TOML file (`path` names it).
+fn table_of(path: &Path, text: &str) -> Result<toml::Table> {
+    toml::from_str(text).map_err(|e| anyhow!("{}: {}", path.display(), e.to_string().trim_end()))
+}
+
+/// The kind a table names with its `kind` key, if it has one.
+fn named_kind(path: &Path, table: &toml::Table) -> Result<Option<Kind>> {
+    let Some(kind) = table.get("kind") else { return Ok(None) };
+    Ok(Some(match kind.as_str() {
+        Some("shape") => Kind::Shape,
+        Some("run") => Kind::Run,
+        Some("sweep") => Kind::Sweep,
+        Some("billiards") => Kind::Billiards,
+        _ => {
+            bail!("{}: kind = {kind}: must be \"shape\", \"run\", \"sweep\" or \"billiards\"", path.display())
+        }
+    }))
+}
+
+/// The kind a TOML file names with its `kind` key, if it has one.
+pub fn explicit_kind(path: &Path, text: &str) -> Result<Option<Kind>> {
+    named_kind(path, &table_of(path, text)?)
+}
+
+/// The kind of a TOML file whose text is `text` (`path` names it): its
+/// `kind` key, or else the rules of the files written before that key.
+pub fn kind_of(path: &Path, text: &str) -> Result<Kind> {
+    let table = table_of(path, text)?;
+    if let Some(kind) = named_kind(path, &table)? {
+        return Ok(kind);
+    }
+    let billiards_name = path.file_name().is_some_and(|n| n.to_string_lossy().starts_with("billiards_"));
+    Ok(if table.contains_key("family") {
+        Kind::Shape
+    } else if table.contains_key("param") {
+        Kind::Sweep
+    } else if billiards_name {
+        Kind::Billiards
+    } else {
+        Kind::Run
+    })
+}
+
+/// Reads a TOML input file: its kind and text.
+pub fn read_toml(path: &Path) -> Result<(Kind, String)> {
+    let text = read_text(path).map_err(|e| anyhow!("{}: cannot read: {e}", path.display()))?;
+    let kind = kind_of(path, &text)?;
+    Ok((kind, text))
+}
+
+/// Refuses a file of another kind than the command reads.
+pub fn expect_kind(path: &Path, found: Kind, wanted: &[Kind]) -> Result<()> {
+    if wanted.contains(&found) {
+        return Ok(());
+    }
+    let names: Vec<&str> = wanted.iter().map(|k| k.name()).collect();
+    bail!("{}: this is a {} file; expected a {} file", path.display(), found.name(), names.join(" or "))
+}

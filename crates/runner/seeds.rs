@@ -1,0 +1,270 @@
+//! Running independent work in parallel, for every command: the seeds of an
+//! ASC search (run, check, sweep points), billiards seeds and lattice
+//! points. One progress bar (drawn only once the work passes a second),
+//! one stop flag set by SIGINT or SIGTERM, and the per-item results.
+//!
+//! ASC seeds take turns on rayon's threads in short slices, fewest trial
+//! movements first, each with its own random stream derived from its
+//! number, so results do not depend on the thread count or on how the runs
+//! were cut. Other work runs whole items on rayon's threads.
+
+use crate::input::run_file::RunPlan;
+use densest_asc::{Control, Observer, Outcome, Packing, Progress, SeedSearch};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::collections::BTreeSet;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
+use std::time::{Duration, Instant};
+
+/// The signal that asked the work to stop (0: none yet).
+fn stop_flag() -> &'static Arc<AtomicUsize> {
+    static FLAG: OnceLock<Arc<AtomicUsize>> = OnceLock::new();
+    FLAG.get_or_init(|| Arc::new(AtomicUsize::new(0)))
+}
+
+/// Makes SIGINT and SIGTERM set the stop flag instead of ending the
+/// process, so that a long command can write the best result so far.
+pub fn install_stop_handler() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+            // Registration fails only for forbidden signals, which these are not.
+            let _ = signal_hook::flag::register_usize(signal, Arc::clone(stop_flag()), signal as usize);
+        }
+    });
+}
+
+/// Whether a signal asked the work to stop.
+pub fn stop_requested() -> bool {
+    stop_flag().load(Ordering::Relaxed) != 0
+}
+
+/// The exit code of a command stopped by a signal: 128 + the signal's
+/// number (130 for SIGINT, 143 for SIGTERM), as a shell reports a process
+/// killed by it.
+pub fn stopped_exit_code() -> ExitCode {
+    match stop_flag().load(Ordering::SeqCst) {
+        0 => ExitCode::from(130),
+        signal => ExitCode::from(128 + signal as u8),
+    }
+}
+
+/// A progress bar over work items, hidden until the work passes a second.
+pub struct Bar {
+    bar: ProgressBar,
+    started: Instant,
+    shown: AtomicBool,
+}
+
+impl Bar {
+    /// A bar over `len` items called `items` (e.g. "seeds").
+    pub fn new(len: u64, items: &str) -> Bar {
+        let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
+        bar.set_style(
+            ProgressStyle::with_template(&format!(
+                "{{spinner}} [{{elapsed_precise}}] {items} {{pos}}/{{len}} {{msg}}"
+            ))
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+        );
+        Bar { bar, started: Instant::now(), shown: AtomicBool::new(false) }
+    }
+
+    /// Sets the message, drawing the bar on stderr once a second has passed.
+    pub fn message(&self, message: String) {
+        self.bar.set_message(message);
+        if !self.shown.load(Ordering::Relaxed) && self.started.elapsed() > Duration::from_secs(1) {
+            self.shown.store(true, Ordering::Relaxed);
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+        self.bar.tick();
+    }
+
+    /// Counts one finished item.
+    pub fn inc(&self) {
+        self.bar.inc(1);
+    }
+
+    /// Removes the bar.
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+/// Runs `work` on every item on rayon's threads, counting finished items on
+/// `bar`. An item not yet started when a stop is requested is skipped
+/// (`None`); `work` itself should watch [`stop_requested`] if it is long.
+pub fn run_items<T: Sync, R: Send>(items: &[T], bar: &Bar, work: impl Fn(&T) -> R + Sync) -> Vec<Option<R>> {
+    items
+        .par_iter()
+        .map(|item| {
+            if stop_requested() {
+                return None;
+            }
+            let r = work(item);
+            bar.inc();
+            Some(r)
+        })
+        .collect()
+}
+
+/// One ASC seed's result.
+pub struct SeedResult {
+    /// Seed number.
+    pub seed: u64,
+    /// The search outcome.
+    pub outcome: Outcome,
+    /// Time this seed ran on a core.
+    pub elapsed: Duration,
+    /// Seconds on a core until the best density came within each of
+    /// [`TIMED_GAPS`] of the reference (`None`: never, or no reference).
+    pub time_to_gap: [Option<f64>; 2],
+}
+
+/// The gaps below the reference density whose first crossing is timed.
+pub const TIMED_GAPS: [f64; 2] = [1e-4, 1e-6];
+
+/// How long a seed runs before its thread turns to the seed that is furthest
+/// behind.
+const SLICE: Duration = Duration::from_millis(5);
+
+/// Observer of one ASC seed: feeds the progress bar and watches the stop flag.
+struct SeedObserver<'a> {
+    bar: &'a Bar,
+    /// Best density and trial movements over all seeds, for the bar.
+    shared: &'a Mutex<(f64, u64)>,
+    /// This seed's trial movements already added to `shared`.
+    counted: u64,
+    /// Reference density, for the times to reach it.
+    reference: Option<f64>,
+    /// Seconds on a core until the best density came within each gap.
+    reached: [Option<f64>; 2],
+    /// Time on a core before the current slice, and the slice's start.
+    on_core: Duration,
+    slice_started: Instant,
+    /// Trial movements so far.
+    trial_moves: u64,
+}
+
+impl SeedObserver<'_> {
+    /// Time on a core so far.
+    fn on_core(&self) -> Duration {
+        self.on_core + self.slice_started.elapsed()
+    }
+}
+
+impl Observer for SeedObserver<'_> {
+    fn cycle(&mut self, p: &Progress) -> Control {
+        if stop_requested() {
+            return Control::Stop;
+        }
+        self.trial_moves = p.trial_moves;
+        if let Some(r) = self.reference {
+            let on_core = self.on_core().as_secs_f64();
+            for (slot, gap) in self.reached.iter_mut().zip(TIMED_GAPS) {
+                if slot.is_none() && r - p.best_phi < gap {
+                    *slot = Some(on_core);
+                }
+            }
+        }
+        if p.cycle.is_multiple_of(16) {
+            let mut shared = self.shared.lock().expect("progress lock");
+            let (best, moves) = &mut *shared;
+            *best = best.max(p.best_phi);
+            *moves += p.trial_moves - self.counted;
+            self.counted = p.trial_moves;
+            self.bar.message(format!("best φ {best:.9}, {:.1} M trial movements", *moves as f64 * 1e-6));
+        }
+        Control::Continue
+    }
+}
+
+/// One seed between its slices.
+struct SeedTask<'a> {
+    search: SeedSearch<'a>,
+    rng: ChaCha8Rng,
+    observer: SeedObserver<'a>,
+}
+
+/// Runs every seed of the plan on rayon's threads. The seeds take turns: a
+/// thread runs a seed for a slice, then turns to the seed with the fewest
+/// trial movements, so seeds of unequal cost per movement finish together
+/// and a slower core simply does fewer slices. Each seed's result depends
+/// only on its own random stream, not on how its run was cut.
+pub fn run_asc_seeds(
+    plan: &RunPlan,
+    start: Option<&Packing>,
+    reference: Option<f64>,
+    bar: &Bar,
+) -> Vec<SeedResult> {
+    let shared = Mutex::new((0.0, 0));
+    let started = Instant::now();
+    let shape = &plan.shape.shape;
+    let tasks: Vec<Mutex<SeedTask<'_>>> = (1..=plan.seeds)
+        .map(|seed| {
+            let search = match start {
+                Some(p) => SeedSearch::from_start(shape, p.clone(), &plan.schedule),
+                None => SeedSearch::from_random(shape, plan.basis, plan.start_density, &plan.schedule),
+            };
+            let observer = SeedObserver {
+                bar,
+                shared: &shared,
+                counted: 0,
+                reference,
+                reached: [None; 2],
+                on_core: Duration::ZERO,
+                slice_started: started,
+                trial_moves: 0,
+            };
+            Mutex::new(SeedTask { search, rng: ChaCha8Rng::seed_from_u64(seed), observer })
+        })
+        .collect();
+    // Seeds waiting for a thread, by (trial movements, seed).
+    let waiting = Mutex::new((1..=plan.seeds).map(|seed| (0u64, seed)).collect::<BTreeSet<_>>());
+    let results = Mutex::new(Vec::new());
+    let worker = || {
+        loop {
+            // (The queue's lock must not be held while the seed runs.)
+            let next = waiting.lock().expect("seed queue").pop_first();
+            let Some((_, seed)) = next else { break };
+            // Only the thread that took the seed from the queue locks it.
+            let mut guard = tasks[(seed - 1) as usize].lock().expect("seed");
+            let task = &mut *guard;
+            let t0 = Instant::now();
+            task.observer.slice_started = t0;
+            let outcome = task.search.advance(&mut task.rng, &mut task.observer, || t0.elapsed() < SLICE);
+            task.observer.on_core += t0.elapsed();
+            let (elapsed, time_to_gap, moves) =
+                (task.observer.on_core, task.observer.reached, task.observer.trial_moves);
+            drop(guard);
+            match outcome {
+                Some(outcome) => {
+                    bar.inc();
+                    results.lock().expect("results").push(SeedResult { seed, outcome, elapsed, time_to_gap });
+                }
+                None => {
+                    waiting.lock().expect("seed queue").insert((moves, seed));
+                }
+            }
+        }
+    };
+    rayon::scope(|scope| {
+        for _ in 0..rayon::current_num_threads() {
+            scope.spawn(|_| worker());
+        }
+    });
+    let mut results = results.into_inner().expect("results");
+    results.sort_by_key(|r| r.seed);
+    results
+}
+
+/// The best ASC result: highest φ, lowest seed on ties.
+pub fn best_of(results: &[SeedResult]) -> &SeedResult {
+    results
+        .iter()
+        .reduce(|a, b| if b.outcome.phi > a.outcome.phi { b } else { a })
+        .expect("at least one seed")
+}

@@ -1,0 +1,152 @@
+//! The binary on its own: signals, a closed stdout, and an installed copy
+//! that has no source tree to read from.
+
+use crate::util::{densest, root};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+/// A fresh directory under the system's temporary directory (outside the
+/// source tree).
+fn fresh_temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("densest-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Starts a long `densest` command, sends it `signal` after `after`, and
+/// returns its exit code.
+fn stop_with(signal: &str, args: &[&str], after: Duration) -> Option<i32> {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_densest"))
+        .args(args)
+        .current_dir(root())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(after);
+    let sent = Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap();
+    assert!(sent.success());
+    child.wait().unwrap().code()
+}
+
+#[test]
+fn sigterm_stops_a_run_and_still_writes_the_best_packing() {
+    let dir = fresh_temp("sigterm");
+    let out = dir.join("out");
+    let args = ["run", "runs/crescent_k-0.5_N2.toml", "--out", out.to_str().unwrap()];
+    assert_eq!(stop_with("-TERM", &args, Duration::from_secs(2)), Some(143), "SIGTERM exits with 143");
+    let best = out.join("best.json");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&best).unwrap()).unwrap();
+    assert_eq!(v["interrupted"], true);
+    let verified = densest(&["verify", best.to_str().unwrap()]);
+    assert!(verified.status.success(), "{}", String::from_utf8_lossy(&verified.stdout));
+}
+
+#[test]
+fn sigterm_stops_billiards_and_reports_the_state_so_far() {
+    let dir = fresh_temp("billiards-sigterm");
+    let out = dir.join("out");
+    let args = [
+        "billiards",
+        "--container",
+        "torus",
+        "--n",
+        "2000",
+        "--rate",
+        "0.001",
+        "--seeds",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    assert_eq!(stop_with("-TERM", &args, Duration::from_secs(2)), Some(143));
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("best.json")).unwrap()).unwrap();
+    assert_eq!(v["interrupted"], true);
+    assert_eq!(v["best"]["stop"], "observer");
+    assert_eq!(v["best"]["disks"].as_array().unwrap().len(), 2000);
+}
+
+/// `densest run ... | head -1`: the reader closes the pipe early; the
+/// process ends as killed by SIGPIPE, with no panic message.
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    let dir = fresh_temp("pipe");
+    let out = dir.join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_densest"))
+        .args(["run", "shapes/pentagon.toml", "--seeds", "1", "--out", out.to_str().unwrap()])
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Close the read end before anything is written.
+    drop(child.stdout.take());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(output.status.signal(), Some(13), "killed by SIGPIPE: {:?} {stderr}", output.status);
+}
+
+/// A copy of the binary outside the tree, run from another directory,
+/// checks itself with its built-in cases and runs a shape file given there.
+#[test]
+fn an_installed_binary_needs_no_source_tree() {
+    let dir = fresh_temp("installed");
+    let bin = dir.join("bin/densest");
+    std::fs::create_dir_all(bin.parent().unwrap()).unwrap();
+    std::fs::copy(env!("CARGO_BIN_EXE_densest"), &bin).unwrap();
+    let work = dir.join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    std::fs::copy(root().join("shapes/octagon.toml"), work.join("octagon.toml")).unwrap();
+    let run = |args: &[&str]| {
+        Command::new(&bin).args(args).current_dir(&work).env_remove("DENSEST_SEED_TABLES").output().unwrap()
+    };
+    let check = run(&["check", "octagon-N1"]);
+    let text = String::from_utf8_lossy(&check.stdout);
+    assert!(check.status.success(), "{text}{}", String::from_utf8_lossy(&check.stderr));
+    assert!(text.contains("octagon-N1") && text.contains(" ok"), "{text}");
+    let out = run(&["run", "octagon.toml", "--seeds", "1", "--json", "--out", "out"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The reference comes from the built-in seed tables.
+    assert_eq!(v["reference"]["id"], "ajt-octagon");
+    assert!(Path::new(&work.join("out/best.json")).exists());
+}
+
+#[test]
+fn data_files_can_be_replaced_at_run_time() {
+    let dir = fresh_temp("data");
+    let cases = dir.join("cases.toml");
+    std::fs::write(
+        &cases,
+        "[[case]]\nname = \"mine\"\nrun = \"runs/octagon_N1.toml\"\nreference = \"ajt-octagon\"\nseeds = 1\ntolerance = 1.0\n",
+    )
+    .unwrap();
+    let out = densest(&["check", "--cases", cases.to_str().unwrap(), "mine"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(env!("CARGO_BIN_EXE_densest"))
+        .args(["check", "mine"])
+        .env("DENSEST_CHECK_CASES", &cases)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("mine"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let tables = dir.join("tables.toml");
+    std::fs::write(&tables, "[[entry]]\nid = \"other\"\nphi = 0.5\n").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_densest"))
+        .args(["check", "octagon-N1"])
+        .env("DENSEST_SEED_TABLES", &tables)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("\"ajt-octagon\" is not in") && stderr.contains("tables.toml"), "{stderr}");
+}
