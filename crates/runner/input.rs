@@ -116,3 +116,40 @@ pub fn expect_kind(path: &Path, found: Kind, wanted: &[Kind]) -> Result<()> {
     let names: Vec<&str> = wanted.iter().map(|k| k.name()).collect();
     bail!("{}: this is a {} file; expected a {} file", path.display(), found.name(), names.join(" or "))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_kind_key_wins_over_the_old_rules() {
+        let kind = |name: &str, text: &str| kind_of(Path::new(name), text).unwrap();
+        assert_eq!(kind("a.toml", "family = \"moon\"\nk = 0.5"), Kind::Shape);
+        assert_eq!(kind("a.toml", "shape = \"s.toml\"\n[param]\nw = [0.2]"), Kind::Sweep);
+        assert_eq!(kind("billiards_a.toml", "n = 10"), Kind::Billiards);
+        assert_eq!(kind("a.toml", "shape = \"s.toml\""), Kind::Run);
+        assert_eq!(kind("billiards_a.toml", "kind = \"run\"\nshape = \"s.toml\""), Kind::Run);
+        assert_eq!(kind("a.toml", "kind = \"billiards\"\nn = 10"), Kind::Billiards);
+        let e = kind_of(Path::new("a.toml"), "kind = \"lattice\"").unwrap_err().to_string();
+        assert!(e.contains("a.toml") && e.contains("must be"), "{e}");
+        let e = expect_kind(Path::new("a.toml"), Kind::Sweep, &[Kind::Run, Kind::Shape]).unwrap_err();
+        assert!(e.to_string().contains("sweep file; expected a run or shape file"), "{e}");
+    }
+
+    /// Every kind's reader accepts its `kind` key.
+    #[test]
+    fn readers_accept_the_kind_key() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let shape = std::fs::read_to_string(root.join("shapes/octagon.toml")).unwrap();
+        let path = root.join("shapes/octagon.toml");
+        shape_file::parse_shape(&format!("kind = \"shape\"\n{shape}"), &path, &[]).unwrap();
+        let run = root.join("runs/octagon_N1.toml");
+        let text = std::fs::read_to_string(&run).unwrap();
+        run_file::parse_run(&run, &format!("kind = \"run\"\n{text}"), &[]).unwrap();
+        let sweep = root.join("runs/sweep_ci_fat_cross.toml");
+        let text = std::fs::read_to_string(&sweep).unwrap();
+        sweep_file::parse_sweep(&sweep, &format!("kind = \"sweep\"\n{text}")).unwrap();
+        let options: billiards_file::Options = toml::from_str("kind = \"billiards\"\nn = 10").unwrap();
+        assert_eq!(options.n, Some(10));
+    }
+}

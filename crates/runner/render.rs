@@ -1,52 +1,15 @@
 //! Pictures and plots: SVG documents of packings (ASC and billiards), the
-//! sweep and lattice plots, and their rendering to PNG (resvg).
+//! sweep and lattice plots, and their rendering to PNG (resvg). `svg` is
+//! the only writer of SVG markup; the others draw on its canvas.
 
+pub mod axes;
 pub mod disks;
 pub mod lattice_plot;
 pub mod packing;
 pub mod plot;
 pub mod svg;
 
-pub use plot::{Series, Tabulated, sweep_plot};
-
 use anyhow::{Result, anyhow};
-use svg::Canvas;
-
-/// A tick label: at most six decimals, trailing zeros dropped.
-pub fn trim(t: f64) -> String {
-    let s = format!("{t:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.to_string() }
-}
-
-/// About five round tick values in `[a, b]`.
-pub fn nice_ticks(a: f64, b: f64) -> Vec<f64> {
-    let span = (b - a).max(1e-12);
-    let raw = span / 5.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
-    let first = (a / step).ceil() as i64;
-    let last = (b / step).floor() as i64;
-    (first..=last).map(|i| i as f64 * step).collect()
-}
-
-/// Round ticks with labels on a vertical axis at `left`, from `y0` to `y1`
-/// (`to_px` maps a value to its pixel row).
-pub fn y_ticks(c: &mut Canvas, y0: f64, y1: f64, left: f64, to_px: impl Fn(f64) -> f64) {
-    for t in nice_ticks(y0, y1) {
-        let y = to_px(t);
-        let row = format!("{y:.2}");
-        c.leaf(
-            "line",
-            &[("x1", &(left - 5.0)), ("y1", &row), ("x2", &left), ("y2", &row), ("stroke", &"black")],
-        );
-        c.text(
-            "text",
-            &[("x", &(left - 8.0)), ("y", &format!("{:.2}", y + 4.0)), ("text-anchor", &"end")],
-            &trim(t),
-        );
-    }
-}
 
 /// Renders an SVG document to PNG bytes.
 pub fn png(svg: &str) -> Result<Vec<u8>> {

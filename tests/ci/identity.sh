@@ -4,16 +4,23 @@
 #   OUT/run/T<threads>/<name>/best.json   every ASC run file in runs/ (not billiards_*,
 #                                          sweep_*), --seeds 2, at 1 and 2 threads
 #   OUT/billiards/<name>.json              the billiards reference cases, --seeds 2 --json
-#   OUT/sweep/sweep.csv                    runs/sweep_ci_fat_cross.toml
+#   OUT/sweep/sweep.csv                    runs/sweep_ci_fat_cross.toml (and its points' best.json)
 #   OUT/check.txt                          `densest check --quick` (timings cut off)
 # Usage: tests/ci/identity.sh BIN OUT   (from the repository root)
 # Compare two outputs with: tests/ci/identity.sh --compare OUT_A OUT_B
 set -u
 if [ "${1:-}" = "--compare" ]; then
     a=$2; b=$3; bad=0
-    for f in $(cd "$a" && find . -name best.json -o -name sweep.csv -o -name check.txt | sort); do
+    for f in $(cd "$a" && find . -name best.json -o -name check.txt | sort); do
         if cmp -s "$a/$f" "$b/$f"; then echo "same      $f"; else echo "DIFFERENT $f"; bad=1; fi
     done
+    # The last column of sweep.csv is the time a point took.
+    f=sweep/sweep.csv
+    if cmp -s <(sed 's/,[^,]*$//' "$a/$f") <(sed 's/,[^,]*$//' "$b/$f"); then
+        echo "same      $f (but the seconds column)"
+    else
+        echo "DIFFERENT $f"; bad=1
+    fi
     for f in $(cd "$a" && find billiards -name '*.json' | sort); do
         # Only the packing: timings differ from run to run.
         ja=$(jq -c '[.best.phi, .best.disks, [.runs[].phi]]' "$a/$f")

@@ -21,7 +21,7 @@ use crate::input::sweep_file::{PointValue, SweepSpec, check_basis, from_command_
 use crate::input::{Kind, read_toml};
 use crate::output::{write_atomic, write_packing};
 use crate::reference;
-use crate::render::{self, Series, Tabulated, sweep_plot};
+use crate::render::{self, plot::Series, plot::Tabulated, plot::sweep_plot};
 use crate::seeds::{self, Bar, best_of, run_asc_seeds};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;

@@ -1,8 +1,8 @@
 //! The lattice sweep's plot, in the style of Ras, Schilling & Weigel
 //! (2011), Figs. 2 and 4: φ(X) above, the optimal orientation below.
 
+use crate::render::axes::{nice_ticks, trim, y_ticks};
 use crate::render::svg::Canvas;
-use crate::render::{nice_ticks, trim, y_ticks};
 
 /// One point of the curve.
 pub struct CurvePoint {

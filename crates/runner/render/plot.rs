@@ -1,8 +1,8 @@
 //! The sweep plot: found φ against a shape parameter beside the tabulated
 //! values, in the style of the paper's Figs. 7, 9, 15 and 18.
 
+use crate::render::axes::{nice_ticks, trim, y_ticks};
 use crate::render::svg::Canvas;
-use crate::render::{nice_ticks, trim, y_ticks};
 
 /// Colours of the found-φ series, one per basis size.
 const SERIES_COLOURS: [&str; 6] = ["#1f4fbf", "#d0602a", "#2a9d4b", "#8e3fb8", "#b8912a", "#2aa0b8"];
