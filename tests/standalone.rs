@@ -150,3 +150,25 @@ fn data_files_can_be_replaced_at_run_time() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("\"ajt-octagon\" is not in") && stderr.contains("tables.toml"), "{stderr}");
 }
+
+#[test]
+fn sigint_stops_a_lattice_sweep_and_writes_the_points_so_far() {
+    let dir = fresh_temp("lattice-sigint");
+    let out = dir.join("out");
+    let args = [
+        "lattice",
+        "--shape",
+        "spheroid",
+        "--lattice",
+        "fcc",
+        "--aspect-range",
+        "1/100:100:3000000",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    assert_eq!(stop_with("-INT", &args, Duration::from_secs(1)), Some(130));
+    let csv = std::fs::read_to_string(out.join("lattice.csv")).unwrap();
+    let rows = csv.lines().count() - 1;
+    assert!(rows > 0 && rows < 3_000_000, "{rows} rows");
+    assert!(!out.join("lattice.svg").exists());
+}

@@ -109,7 +109,8 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
             Kind::AtLeast => diff >= -case.tolerance,
         };
         let over = case.kind == Kind::Optimum && diff > case.tolerance.max(ROUNDING_SLACK);
-        if !ok {
+        let stopped = seeds::stop_requested();
+        if !ok && !stopped {
             misses += 1;
         }
         println!(
@@ -122,14 +123,16 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
             t0.elapsed().as_secs_f64(),
             if ok {
                 "ok"
+            } else if stopped {
+                "interrupted"
             } else if over {
                 "MISS (above the optimum: an overlap bug?)"
             } else {
                 "MISS"
             }
         );
-        if seeds::stop_requested() {
-            println!("interrupted: the cases after {} were not run", case.name);
+        if stopped {
+            println!("interrupted: {} stopped early; the cases after it were not run", case.name);
             return Ok(seeds::stopped_exit_code());
         }
     }

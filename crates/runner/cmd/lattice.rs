@@ -305,12 +305,19 @@ fn sweep(
     let bar = Bar::new(xs.len() as u64, "aspect ratios");
     let computed = run_items(xs, &bar, |&x| compute(body, lattice, x));
     bar.finish();
+    let points: Vec<Point> = computed.into_iter().flatten().collect::<Result<_>>()?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let csv_path = args.out.join("lattice.csv");
+    write_atomic(&csv_path, points_csv(body.dim(), &points).as_bytes())?;
     if seeds::stop_requested() {
-        let done = computed.iter().filter(|p| p.is_some()).count();
-        println!("interrupted after {done} of {} aspect ratios: nothing written", xs.len());
+        println!(
+            "interrupted: wrote the {} of {} aspect ratios computed before the stop to {}",
+            points.len(),
+            xs.len(),
+            csv_path.display()
+        );
         return Ok(seeds::stopped_exit_code());
     }
-    let points: Vec<Point> = computed.into_iter().flatten().collect::<Result<_>>()?;
     // Local maxima and minima of the sampled curve, refined between their neighbours.
     let mut brackets = Vec::new();
     for i in 1..points.len().saturating_sub(1) {
@@ -328,24 +335,12 @@ fn sweep(
     });
     bar.finish();
     if seeds::stop_requested() {
-        println!("interrupted while refining the extrema: nothing written");
+        println!("interrupted while refining the extrema: wrote {} only", csv_path.display());
         return Ok(seeds::stopped_exit_code());
     }
     let singular: Vec<Singular> = refined.into_iter().flatten().collect::<Result<_>>()?;
 
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
-    let mut csv = String::new();
     let dim = body.dim();
-    if dim == 2 {
-        csv.push_str("aspect,phi,contacts,omega_rad,omega_deg\n");
-    } else {
-        csv.push_str("aspect,phi,contacts,axis_x,axis_y,axis_z,axis_polar_deg\n");
-    }
-    for p in &points {
-        csv_row(&mut csv, p);
-    }
-    let csv_path = args.out.join("lattice.csv");
-    write_atomic(&csv_path, csv.as_bytes())?;
     let mut sing = String::from("kind,");
     sing.push_str(if dim == 2 {
         "aspect,phi,contacts,omega_rad,omega_deg\n"
@@ -388,6 +383,20 @@ fn sweep(
         println!("  wrote {}, {}, {}", csv_path.display(), sing_path.display(), svg_path.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `lattice.csv`: one row per point.
+fn points_csv(dim: usize, points: &[Point]) -> String {
+    let mut csv = String::new();
+    if dim == 2 {
+        csv.push_str("aspect,phi,contacts,omega_rad,omega_deg\n");
+    } else {
+        csv.push_str("aspect,phi,contacts,axis_x,axis_y,axis_z,axis_polar_deg\n");
+    }
+    for p in points {
+        csv_row(&mut csv, p);
+    }
+    csv
 }
 
 fn csv_row(out: &mut String, p: &Point) {
