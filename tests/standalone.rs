@@ -105,10 +105,10 @@ fn an_installed_binary_needs_no_source_tree() {
     let run = |args: &[&str]| {
         Command::new(&bin).args(args).current_dir(&work).env_remove("DENSEST_SEED_TABLES").output().unwrap()
     };
-    let check = run(&["check", "octagon-N1"]);
+    let check = run(&["check", "--quick"]);
     let text = String::from_utf8_lossy(&check.stdout);
     assert!(check.status.success(), "{text}{}", String::from_utf8_lossy(&check.stderr));
-    assert!(text.contains("octagon-N1") && text.contains(" ok"), "{text}");
+    assert!(text.contains("octagon-N1") && text.matches(" ok").count() >= 4, "{text}");
     let out = run(&["run", "octagon.toml", "--seeds", "1", "--json", "--out", "out"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

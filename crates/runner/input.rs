@@ -120,6 +120,41 @@ pub fn expect_kind(path: &Path, found: Kind, wanted: &[Kind]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::PathBuf;
+
+    /// Every `.toml` under `dir`, subfolders included.
+    fn toml_files(dir: &Path) -> Vec<PathBuf> {
+        let mut out = Vec::new();
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                out.extend(toml_files(&path));
+            } else if path.extension().is_some_and(|e| e == "toml") {
+                out.push(path);
+            }
+        }
+        out
+    }
+
+    /// Every run file the repository ships is accepted by the command it is
+    /// written for (so a renamed shape or a moved start packing is caught).
+    #[test]
+    fn every_file_in_runs_loads() {
+        let files = toml_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("runs"));
+        assert!(files.len() > 20, "{} files", files.len());
+        for path in files {
+            let loaded = read_toml(&path).and_then(|(kind, text)| match kind {
+                Kind::Sweep => sweep_file::parse_sweep(&path, &text).map(drop),
+                Kind::Billiards => billiards_file::plan(Some(&path), &Default::default(), false).map(drop),
+                Kind::Run | Kind::Shape => run_file::plan_from_text(&path, kind, &text, &[])
+                    .and_then(|plan| run_file::load_start(&plan))
+                    .map(drop),
+            });
+            if let Err(e) = loaded {
+                panic!("{}: {e:#}", path.display());
+            }
+        }
+    }
 
     #[test]
     fn the_kind_key_wins_over_the_old_rules() {
