@@ -172,3 +172,20 @@ fn sigint_stops_a_lattice_sweep_and_writes_the_points_so_far() {
     assert!(rows > 0 && rows < 3_000_000, "{rows} rows");
     assert!(!out.join("lattice.svg").exists());
 }
+
+#[test]
+fn sigterm_stops_a_sweep_leaving_the_cut_point_unfinished() {
+    let dir = fresh_temp("sweep-sigterm");
+    let out = dir.join("out");
+    let args = ["sweep", "runs/sweep_table4_moons.toml", "--out", out.to_str().unwrap()];
+    assert_eq!(stop_with("-TERM", &args, Duration::from_secs(2)), Some(143));
+    let cut: Vec<PathBuf> = std::fs::read_dir(out.join("workspace"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.join("best.json").exists() && !p.join("result.json").exists())
+        .collect();
+    assert_eq!(cut.len(), 1, "{cut:?}");
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(cut[0].join("best.json")).unwrap()).unwrap();
+    assert_eq!(v["interrupted"], true);
+}
