@@ -38,8 +38,23 @@ pub(crate) struct Event {
     /// Pair: the place of the partner's entry in the body's neighbour list
     /// at the prediction.
     pub at: u32,
-    /// What happens (one of the `K_…` codes of `sim`).
-    pub kind: u8,
+    /// What happens.
+    pub kind: EventKind,
+}
+
+/// What a body's next event is. One byte, like the codes it names (the
+/// calendar keeps it beside the other fields of the event).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub(crate) enum EventKind {
+    /// A collision with the neighbour in the event's `other` field.
+    Pair,
+    /// A collision with the flat wall numbered `other`.
+    Wall,
+    /// A collision with the circular wall.
+    Circle,
+    /// The body leaves its reach disk: its neighbour list is rebuilt.
+    Escape,
 }
 
 /// The time of an event from the one the calendar keeps (times are never
@@ -55,7 +70,7 @@ struct Tag {
     other: u32,
     ver: u32,
     at: u32,
-    kind: u8,
+    kind: EventKind,
 }
 
 /// One event per body, in buckets of time (see the module docs).
@@ -333,7 +348,7 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     /// No event.
-    const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, at: 0, kind: 0 };
+    const NO_EVENT: Event = Event { t: f64::INFINITY, other: 0, ver: 0, at: 0, kind: EventKind::Pair };
 
     /// Pops every event in turn (re-filing it as none), checking the order
     /// against a sort, with events re-set at random in between.

@@ -62,173 +62,36 @@
 
 mod analysis;
 mod calendar;
+mod cells;
+mod contacts;
 pub mod container;
+mod grains;
+mod lists;
+mod neighbours;
+mod packing;
+mod params;
+mod polish;
+mod predict;
+mod progress;
 mod sim;
 pub mod start;
+mod trajectories;
+mod window;
 
-pub use analysis::{
-    CONTACT_TOL, CRYSTAL_MIN_NEIGHBOURS, CRYSTAL_PSI6, Contact, ContactKind, GRAIN_ANGLE_DEG,
-    GrainThresholds, Grains, MIN_GRAIN, NEIGHBOUR_CUTOFF, POLISH_MAX_N, SLP_MAX_N, analyse, find_grains,
-};
+pub use contacts::{CONTACT_TOL, Contact, ContactKind, analyse};
 pub use container::{Container, Frame, Wall};
-pub use sim::{Progress, Simulation};
+pub use grains::{
+    CRYSTAL_MIN_NEIGHBOURS, CRYSTAL_PSI6, GRAIN_ANGLE_DEG, GrainThresholds, Grains, MIN_GRAIN,
+    NEIGHBOUR_CUTOFF, find_grains,
+};
+pub use packing::{Disk, Packing, StopReason};
+pub use params::{BilliardsError, Params, Start};
+pub use polish::{POLISH_MAX_N, SLP_MAX_N};
+pub use progress::{ORDERING_PHI, Observer, Progress, RateMeter};
+pub use sim::Simulation;
+pub use window::FREEZE_PRESSURE;
 
 use rand::Rng;
-use thiserror::Error;
-
-/// What can go wrong when setting up or running a packing.
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum BilliardsError {
-    /// A parameter is out of its range.
-    #[error("invalid parameter {name}: {reason}")]
-    InvalidParameter {
-        /// The parameter's name.
-        name: &'static str,
-        /// Why it was refused.
-        reason: String,
-    },
-    /// A periodic cell too small for the number of disks (a disk could touch
-    /// two images of the same disk).
-    #[error("{n} disks are too few for the periodic {container}: need at least {min}")]
-    TooFewDisks {
-        /// The number asked for.
-        n: usize,
-        /// The container.
-        container: &'static str,
-        /// The smallest supported number.
-        min: usize,
-    },
-    /// A given starting configuration overlaps or leaves the container.
-    #[error("starting configuration is not a packing: {0}")]
-    BadStart(String),
-    /// The dynamics produced non-finite numbers.
-    #[error("numerical failure: {0}")]
-    Numerical(String),
-}
-
-/// How the disks start.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Start {
-    /// Uniform random points of zero radius.
-    Random,
-    /// Given centres; the disks start at `shrink` times the largest radius
-    /// these centres allow.
-    Positions {
-        /// Disk centres, inside the container.
-        positions: Vec<[f64; 2]>,
-        /// Fraction (in (0, 1]) of the largest non-overlapping radius to start from.
-        shrink: f64,
-    },
-}
-
-/// Parameters of one packing run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Params {
-    /// The container.
-    pub container: Container,
-    /// Number of disks.
-    pub n: usize,
-    /// Expansion rate `E`: diameter growth per unit time, in mean spacings.
-    pub rate: f64,
-    /// Stop when the relative growth of the radius over one window falls below this.
-    pub stop_growth: f64,
-    /// Collisions per window (velocity rescaling and the stop test); 0 = automatic.
-    pub window: u64,
-    /// Hard limit on the number of collisions.
-    pub max_collisions: u64,
-    /// Starting configuration.
-    pub start: Start,
-    /// `λ`: disk 0 of a random start (or the most central given disk) has
-    /// diameter `1 + λ` times the others'.
-    pub enlarge: f64,
-    /// Whether to polish the jammed configuration (Gauss–Newton on the contacts).
-    pub polish: bool,
-}
-
-impl Params {
-    /// Default parameters for `n` disks in `container`.
-    pub fn new(container: Container, n: usize) -> Params {
-        Params {
-            container,
-            n,
-            rate: 0.001,
-            stop_growth: 1e-12,
-            window: 0,
-            max_collisions: 2_000_000_000,
-            start: Start::Random,
-            enlarge: 0.0,
-            polish: true,
-        }
-    }
-
-    /// The window actually used (automatic: `50 n`, at least 5000).
-    pub fn effective_window(&self) -> u64 {
-        if self.window > 0 { self.window } else { (50 * self.n as u64).max(5000) }
-    }
-}
-
-/// One disk of a result.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Disk {
-    /// Centre x.
-    pub x: f64,
-    /// Centre y.
-    pub y: f64,
-    /// Radius.
-    pub r: f64,
-}
-
-/// Why a run stopped.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum StopReason {
-    /// Relative growth over a window fell below the threshold.
-    Jammed,
-    /// The collision limit was reached.
-    CollisionLimit,
-    /// The observer asked to stop.
-    Observer,
-}
-
-/// A finished packing.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Packing {
-    /// The container.
-    pub container: Container,
-    /// The disks (periodic ones in the frame, hexagon ones in the hexagon).
-    pub disks: Vec<Disk>,
-    /// Density: total disk area over container area.
-    pub phi: f64,
-    /// Density when the event-driven run stopped (before polishing).
-    pub phi_dynamics: f64,
-    /// Contacts at relative tolerance [`Packing::contact_tol`].
-    pub contacts: Vec<Contact>,
-    /// Indices of the rattlers: polished packings, disks whose contact
-    /// directions do not surround them (peeled recursively); unpolished ones,
-    /// disks that received under 1% of the mean momentum in the last window.
-    pub rattlers: Vec<usize>,
-    /// Relative gap below which two bodies count as touching.
-    pub contact_tol: f64,
-    /// Smallest relative gap of a pair or wall that is not a contact.
-    pub min_noncontact_gap: f64,
-    /// Pair and wall collisions processed.
-    pub collisions: u64,
-    /// Whether the polishing step was applied and accepted.
-    pub polished: bool,
-    /// Why the dynamics stopped.
-    pub stop: StopReason,
-}
-
-/// Progress reports and early stopping.
-pub trait Observer {
-    /// Called once per window; return `false` to stop the run.
-    fn progress(&mut self, p: &Progress) -> bool;
-}
-
-impl Observer for () {
-    fn progress(&mut self, _p: &Progress) -> bool {
-        true
-    }
-}
 
 /// Runs the billiards algorithm to jamming and analyses the result.
 ///

@@ -49,6 +49,37 @@ pub fn hexagon_lattice(k: usize) -> Vec<[f64; 2]> {
     out
 }
 
+/// Largest base radius `R` at which disks of sizes `s` at `pos` fit without
+/// overlap in the container (brute force over pairs).
+pub(crate) fn max_radius(container: &Container, pos: &[[f64; 2]], s: &[f64]) -> f64 {
+    let frame = container.frame();
+    let walls = container.walls();
+    let mut r = container.inradius() / s.iter().cloned().fold(1.0, f64::max);
+    for (i, p) in pos.iter().enumerate() {
+        for w in &walls {
+            r = r.min((w.normal[0] * p[0] + w.normal[1] * p[1] - w.offset) / s[i]);
+        }
+        if let Some(rc) = container.circle_radius() {
+            r = r.min((rc - (p[0] * p[0] + p[1] * p[1]).sqrt()) / s[i]);
+        }
+        for j in 0..i {
+            let d = frame.min_image([pos[j][0] - p[0], pos[j][1] - p[1]]);
+            r = r.min((d[0] * d[0] + d[1] * d[1]).sqrt() / (s[i] + s[j]));
+        }
+    }
+    r
+}
+
+/// A point at the middle of the container.
+pub(crate) fn centre(c: &Container) -> [f64; 2] {
+    match *c {
+        Container::Torus { aspect } | Container::Strip { aspect } => [0.5, 0.5 * aspect],
+        Container::Hexagon | Container::Circle => [0.0, 0.0],
+        Container::Square => [0.5, 0.5],
+        Container::Triangle => [0.5, SQRT3 / 6.0],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
