@@ -9,7 +9,7 @@
 //! centres do not overlap, so the reported density is always that of a
 //! valid packing.
 
-use crate::contacts::{CONTACT_TOL, Geometry, analyse, contact_thresholds, near_constraints};
+use crate::contacts::{CONTACT_TOL, Geometry, NEAR, analyse, contact_thresholds, near_constraints};
 use crate::container::Container;
 use crate::packing::{Disk, Packing, StopReason};
 use crate::polish::{POLISH_MAX_N, SLP_MAX_N, polish, slp};
@@ -44,6 +44,9 @@ pub(crate) fn finish_packing(
     do_polish: bool,
 ) -> Packing {
     let EndState { r: r_dyn, resolution, load, collisions, stop } = end;
+    if r_dyn <= 0.0 {
+        return points(container, &pos, collisions, stop);
+    }
     let geo = Geometry::new(container, &s);
     let phi_scale = std::f64::consts::PI * s.iter().map(|x| x * x).sum::<f64>() / container.area();
     let r_dynamics = r_dyn;
@@ -113,6 +116,31 @@ pub(crate) fn finish_packing(
         min_noncontact_gap: min_gap,
         collisions,
         polished,
+        stop,
+    }
+}
+
+/// The packing of disks that have not grown yet (radius zero): density 0,
+/// no contacts, every disk a rattler.
+fn points(container: Container, pos: &[[f64; 2]], collisions: u64, stop: StopReason) -> Packing {
+    let disks = pos
+        .iter()
+        .map(|p| {
+            let q = container.canonical(*p);
+            Disk { x: q[0], y: q[1], r: 0.0 }
+        })
+        .collect();
+    Packing {
+        container,
+        disks,
+        phi: 0.0,
+        phi_dynamics: 0.0,
+        contacts: Vec::new(),
+        rattlers: (0..pos.len()).collect(),
+        contact_tol: CONTACT_TOL,
+        min_noncontact_gap: NEAR,
+        collisions,
+        polished: false,
         stop,
     }
 }

@@ -85,7 +85,7 @@ pub use grains::{
     NEIGHBOUR_CUTOFF, find_grains,
 };
 pub use packing::{Disk, Packing, StopReason};
-pub use params::{BilliardsError, Params, Start};
+pub use params::{BYTES_PER_DISK, BilliardsError, MAX_DISKS, MAX_RATE, MIN_RATE, Params, Start};
 pub use polish::{POLISH_MAX_N, SLP_MAX_N};
 pub use progress::{ORDERING_PHI, Observer, Progress, RateMeter};
 pub use sim::Simulation;
@@ -95,7 +95,9 @@ use rand::Rng;
 
 /// Runs the billiards algorithm to jamming and analyses the result.
 ///
-/// The RNG draws the starting points and velocities; the same RNG state
+/// The parameters are checked first ([`Params::validate`]); a result that
+/// is not finite is an error ([`BilliardsError::Numerical`]), never a
+/// packing. The RNG draws the starting points and velocities; the same RNG state
 /// gives the same packing.
 pub fn pack<R: Rng + ?Sized>(
     params: &Params,
@@ -104,5 +106,11 @@ pub fn pack<R: Rng + ?Sized>(
 ) -> Result<Packing, BilliardsError> {
     let mut sim = Simulation::new(params, rng)?;
     let stop = sim.run(observer)?;
-    Ok(sim.finish(stop))
+    let packing = sim.finish(stop);
+    if !packing.phi.is_finite()
+        || packing.disks.iter().any(|d| !(d.x.is_finite() && d.y.is_finite() && d.r.is_finite()))
+    {
+        return Err(BilliardsError::Numerical(format!("the packing is not finite (phi {})", packing.phi)));
+    }
+    Ok(packing)
 }

@@ -33,6 +33,44 @@ pub enum BilliardsError {
     /// The dynamics produced non-finite numbers.
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// The memory a run of this many disks needs is not available.
+    #[error("{n} disks need about {bytes} bytes of memory, which cannot be allocated")]
+    OutOfMemory {
+        /// The number of disks asked for.
+        n: usize,
+        /// The estimated memory of the run.
+        bytes: usize,
+    },
+}
+
+/// Largest number of disks of a run (the event loop packs a body index
+/// into 28 bits; memory is about [`BYTES_PER_DISK`] per disk, 20 GB here).
+pub const MAX_DISKS: usize = 50_000_000;
+
+/// Estimated memory of a run per disk, in bytes: the body, its neighbour
+/// list, anchor and reach, its share of the cell lists, its calendar entry
+/// and ring buckets, its momentum loads, and the start and end states.
+pub const BYTES_PER_DISK: usize = 400;
+
+/// Slowest expansion rate `E` accepted. Below it a window can grow the
+/// radius of a given start by less than the stop threshold before the
+/// disks have moved, ending the run as if jammed.
+pub const MIN_RATE: f64 = 1e-9;
+
+/// Fastest expansion rate `E` accepted. Faster runs give the same packings
+/// (the disks heat up between rescalings, and the effective rate
+/// saturates); far beyond it the velocity kicks, which grow with `E`,
+/// overflow.
+pub const MAX_RATE: f64 = 1e6;
+
+/// Asks the allocator for `n` disks' worth of memory ([`BYTES_PER_DISK`]
+/// each) and gives it back at once: a request the system cannot grant is
+/// refused here, before any of the run's arrays is allocated, rather than
+/// aborting the process halfway through setting up.
+pub(crate) fn check_memory(n: usize) -> Result<(), BilliardsError> {
+    let bytes = n.saturating_mul(BYTES_PER_DISK);
+    let mut probe: Vec<u8> = Vec::new();
+    probe.try_reserve_exact(bytes).map_err(|_| BilliardsError::OutOfMemory { n, bytes })
 }
 
 /// How the disks start.
@@ -90,6 +128,58 @@ impl Params {
         }
     }
 
+    /// Checks every parameter against its range; the error names the
+    /// parameter (as [`BilliardsError::InvalidParameter`]).
+    ///
+    /// Ranges: `n` in 1 ..= [`MAX_DISKS`]; `rate` in [`MIN_RATE`] ..=
+    /// [`MAX_RATE`]; `stop_growth` finite and non-negative;
+    /// `max_collisions` at least 1; `enlarge` in [0, 10]; the aspect of a torus or
+    /// strip in [1e-3, 1e3]; the `shrink` of a given start in (0, 1].
+    pub fn validate(&self) -> Result<(), BilliardsError> {
+        if let Container::Torus { aspect } | Container::Strip { aspect } = self.container {
+            if !(aspect.is_finite() && aspect > 0.0) {
+                return Err(invalid("aspect", format!("must be a positive number, got {aspect}")));
+            }
+            if !(1e-3..=1e3).contains(&aspect) {
+                return Err(invalid("aspect", format!("must be between 1e-3 and 1e3, got {aspect}")));
+            }
+        }
+        let n = self.n;
+        if n == 0 {
+            return Err(invalid("n", "need at least one disk"));
+        }
+        if n > MAX_DISKS {
+            return Err(invalid("n", format!("{n} disks is more than this code supports ({MAX_DISKS})")));
+        }
+        if !(self.rate.is_finite() && self.rate > 0.0) {
+            return Err(invalid("rate", format!("expansion rate E must be positive, got {}", self.rate)));
+        }
+        if !(MIN_RATE..=MAX_RATE).contains(&self.rate) {
+            return Err(invalid(
+                "rate",
+                format!(
+                    "expansion rate E must be between {MIN_RATE:e} and {MAX_RATE:e}, got {:e}",
+                    self.rate
+                ),
+            ));
+        }
+        if !(self.stop_growth.is_finite() && self.stop_growth >= 0.0) {
+            return Err(invalid("stop", format!("must be a non-negative number, got {}", self.stop_growth)));
+        }
+        if self.max_collisions == 0 {
+            return Err(invalid("max_collisions", "must be at least 1: no collision, no packing"));
+        }
+        if !(self.enlarge.is_finite() && self.enlarge >= 0.0 && self.enlarge <= 10.0) {
+            return Err(invalid("enlarge", format!("λ must be in [0, 10], got {}", self.enlarge)));
+        }
+        if let Start::Positions { shrink, .. } = self.start
+            && !(shrink.is_finite() && shrink > 0.0 && shrink <= 1.0)
+        {
+            return Err(invalid("shrink", format!("must be in (0, 1], got {shrink}")));
+        }
+        Ok(())
+    }
+
     /// The window actually used (automatic: `50 n`, at least 5000).
     pub fn effective_window(&self) -> u64 {
         if self.window > 0 { self.window } else { (50 * self.n as u64).max(5000) }
@@ -99,4 +189,18 @@ impl Params {
 /// The error for parameter `name`, refused for `reason`.
 pub(crate) fn invalid(name: &'static str, reason: impl Into<String>) -> BilliardsError {
     BilliardsError::InvalidParameter { name, reason: reason.into() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn memory_that_cannot_be_had_is_a_named_error_not_an_abort() {
+        // More than the address space: the allocator refuses, and so does the check.
+        let n = usize::MAX / BYTES_PER_DISK;
+        assert!(matches!(check_memory(n), Err(BilliardsError::OutOfMemory { n: m, .. }) if m == n));
+        // A small run's memory is there.
+        assert_eq!(check_memory(1000), Ok(()));
+    }
 }

@@ -21,7 +21,7 @@ use crate::cells::CellGrid;
 use crate::container::{Container, Frame};
 use crate::neighbours::{INDEX_BITS, INDEX_MASK, Neighbours, mirrored};
 use crate::packing::{Packing, StopReason};
-use crate::params::{BilliardsError, Params, Start, invalid};
+use crate::params::{BilliardsError, Params, Start, check_memory};
 use crate::predict::{Boundary, next_event};
 use crate::progress::{Observer, Progress};
 use crate::start::max_radius;
@@ -69,35 +69,8 @@ impl Simulation {
     pub fn new<R: Rng + ?Sized>(params: &Params, rng: &mut R) -> Result<Simulation, BilliardsError> {
         let container = params.container;
         let n = params.n;
-        match container {
-            Container::Torus { aspect } | Container::Strip { aspect } => {
-                if !(aspect.is_finite() && aspect > 0.0) {
-                    return Err(invalid("aspect", format!("must be a positive number, got {aspect}")));
-                }
-                if !(1e-3..=1e3).contains(&aspect) {
-                    return Err(invalid("aspect", format!("must be between 1e-3 and 1e3, got {aspect}")));
-                }
-            }
-            _ => {}
-        }
-        if n == 0 {
-            return Err(invalid("n", "need at least one disk"));
-        }
-        if n > 50_000_000 {
-            return Err(invalid("n", format!("{n} disks is more than this code supports (5e7)")));
-        }
-        if !(params.rate.is_finite() && params.rate > 0.0) {
-            return Err(invalid("rate", format!("expansion rate E must be positive, got {}", params.rate)));
-        }
-        if !(params.stop_growth.is_finite() && params.stop_growth >= 0.0) {
-            return Err(invalid(
-                "stop",
-                format!("must be a non-negative number, got {}", params.stop_growth),
-            ));
-        }
-        if !(params.enlarge.is_finite() && params.enlarge >= 0.0 && params.enlarge <= 10.0) {
-            return Err(invalid("enlarge", format!("λ must be in [0, 10], got {}", params.enlarge)));
-        }
+        params.validate()?;
+        check_memory(n)?;
         let frame = container.frame();
         let area = container.area();
         let spacing = (area / n as f64).sqrt();
@@ -113,15 +86,12 @@ impl Simulation {
                 }
                 v
             }
-            Start::Positions { positions, shrink } => {
+            Start::Positions { positions, .. } => {
                 if positions.len() != n {
                     return Err(BilliardsError::BadStart(format!(
                         "{} positions given for {n} disks",
                         positions.len()
                     )));
-                }
-                if !(shrink.is_finite() && *shrink > 0.0 && *shrink <= 1.0) {
-                    return Err(invalid("shrink", format!("must be in (0, 1], got {shrink}")));
                 }
                 if let Some(k) = positions.iter().position(|p| !(p[0].is_finite() && p[1].is_finite())) {
                     return Err(BilliardsError::BadStart(format!("position {k} is not finite")));

@@ -139,7 +139,7 @@ impl Schedule {
     /// Ends the window at `collisions` collisions and base radius `r`;
     /// returns the relative growth of the radius over it.
     pub fn end(&mut self, collisions: u64, r: f64) -> f64 {
-        self.next_window = collisions + self.window;
+        self.next_window = collisions.saturating_add(self.window);
         let growth = if r > 0.0 { (r - self.last_r) / r } else { f64::INFINITY };
         self.last_r = r;
         growth
