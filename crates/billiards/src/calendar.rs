@@ -260,8 +260,8 @@ impl Calendar {
     }
 
     /// The body with the earliest event in the bucket being served, and
-    /// the event, if any.
-    #[inline]
+    /// the event, if any. (Always inlined: it is the head of the event loop.)
+    #[inline(always)]
     fn earliest(&mut self) -> Option<(usize, Event)> {
         let cs = self.sentinel(self.ring + 1);
         let mut j = self.links[cs][0] as usize;

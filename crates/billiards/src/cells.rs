@@ -83,8 +83,8 @@ impl CellGrid {
 
     /// Lattice vector of image code `code`.
     #[inline]
-    pub fn shift(&self, code: u32) -> [f64; 2] {
-        self.shifts[code as usize]
+    pub fn shift(&self, code: u32) -> &[f64; 2] {
+        &self.shifts[code as usize]
     }
 
     /// Calls `f(cell, code)` for each of the (up to) 3 × 3 cells about

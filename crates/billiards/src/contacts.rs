@@ -113,7 +113,7 @@ pub(crate) fn near_constraints(geo: &Geometry, pos: &[[f64; 2]], r: f64) -> Vec<
     let mut out = Vec::new();
     for i in 0..pos.len() {
         grid.around(cells[i] as usize, |cell, code| {
-            let shift = grid.shift(code);
+            let shift = *grid.shift(code);
             for &j in members.get(cell) {
                 let j = j as usize;
                 if j > i {

@@ -144,7 +144,7 @@ pub fn find_grains(container: Container, disks: &[Disk], thresholds: GrainThresh
         let (cells, members) = grid.members(&pos);
         for i in 0..n {
             grid.around(cells[i] as usize, |cell, code| {
-                let shift = grid.shift(code);
+                let shift = *grid.shift(code);
                 for &j in members.get(cell) {
                     let j = j as usize;
                     if j <= i {

@@ -85,7 +85,7 @@ impl Neighbours {
 
     /// Lattice vector of image code `code`.
     #[inline]
-    pub fn shift(&self, code: u32) -> [f64; 2] {
+    pub fn shift(&self, code: u32) -> &[f64; 2] {
         self.grid.shift(code)
     }
 

@@ -277,7 +277,7 @@ impl Simulation {
                         self.predict(i);
                         continue;
                     }
-                    let shift = self.nb.shift(e.other >> INDEX_BITS);
+                    let shift = *self.nb.shift(e.other >> INDEX_BITS);
                     if let Some((k, len)) = self.traj.collide_pair(i, j, shift) {
                         self.meter.pair(i, j, k, len);
                     }
@@ -492,7 +492,7 @@ mod tests {
                 if j != i && d[0] * d[0] + d[1] * d[1] < (nb.reach(i) + nb.reach(j)).powi(2) {
                     let code = (0..9)
                         .find(|&c| {
-                            let sh = nb.shift(c);
+                            let sh = *nb.shift(c);
                             let e = [aj[0] + sh[0] - ai[0] - d[0], aj[1] + sh[1] - ai[1] - d[1]];
                             e[0].abs() + e[1].abs() < 1e-9
                         })
