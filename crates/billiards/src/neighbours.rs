@@ -31,10 +31,9 @@ pub(crate) fn mirrored(i: usize, e: u32) -> u32 {
 pub(crate) struct Neighbours {
     /// The cell grid of the anchors.
     grid: CellGrid,
-    /// The bodies by the cell of their anchor.
+    /// The bodies by the cell of their anchor (each body keeps its cell
+    /// and its slot there: `Body::cell`, `Body::slot`).
     members: Lists,
-    /// Per body: the cell of its anchor and its slot in that cell's list.
-    place: Vec<[u32; 2]>,
     /// Per body: its neighbours, each `j | code << INDEX_BITS`, where body
     /// `j`'s image shifted by `grid.shift(code)` is the one near this body.
     lists: Lists,
@@ -52,7 +51,6 @@ impl Neighbours {
         Neighbours {
             members: Lists::new(grid.len(), 8),
             grid,
-            place: vec![[0; 2]; n],
             lists: Lists::new(n, 16),
             anchors: vec![[0.0; 2]; n],
             reach: vec![0.0; n],
@@ -111,29 +109,31 @@ impl Neighbours {
 
     /// At a time origin, with the centres in the frame: anchors every body
     /// at its centre with a reach about base radius `r`, and rebuilds the
-    /// cell lists and every neighbour list.
-    pub fn rebuild(&mut self, bodies: &[Body], r: f64) {
+    /// cell lists (with each body's cell and slot) and every neighbour list.
+    pub fn rebuild(&mut self, bodies: &mut [Body], r: f64) {
         let n = bodies.len();
         self.members = self.members.emptied(self.grid.len());
         self.lists = self.lists.emptied(n);
-        for (k, b) in bodies.iter().enumerate() {
+        for (k, b) in bodies.iter_mut().enumerate() {
             let cell = self.grid.cell_of(b.x);
-            self.place[k] = [cell as u32, self.members.push(cell, k as u32)];
+            b.cell = cell as u32;
+            b.slot = self.members.push(cell, k as u32);
             self.anchors[k] = b.x;
             self.reach[k] = b.s * (r + self.skin);
         }
-        for k in 0..n {
-            self.collect(k, false);
+        for (k, b) in bodies.iter().enumerate() {
+            self.collect(k, b.cell as usize, false);
         }
     }
 
     /// Fills body `i`'s neighbour list from the anchors in the 3 × 3 cells
-    /// about its own; with `both`, also adds `i` to each neighbour's list.
-    fn collect(&mut self, i: usize, both: bool) {
+    /// about its own, `cell`; with `both`, also adds `i` to each
+    /// neighbour's list.
+    fn collect(&mut self, i: usize, cell: usize, both: bool) {
         let a = self.anchors[i];
         let ri = self.reach[i];
-        let Neighbours { grid, members, lists, anchors, reach, place, .. } = self;
-        grid.around(place[i][0] as usize, |cell, code| {
+        let Neighbours { grid, members, lists, anchors, reach, .. } = self;
+        grid.around(cell, |cell, code| {
             let sh = grid.shift(code);
             let (o0, o1) = (sh[0] - a[0], sh[1] - a[1]);
             for &j in members.get(cell) {
@@ -164,20 +164,22 @@ impl Neighbours {
         self.lists.clear(i);
     }
 
-    /// Anchors the detached body `i` at `centre` (in the frame) with reach
-    /// `reach`, and collects its neighbours afresh (adding it to theirs).
-    pub fn attach(&mut self, i: usize, centre: [f64; 2], reach: f64) {
-        let [old, slot] = self.place[i];
+    /// Anchors the detached body `i` of `bodies` at `centre` (in the
+    /// frame) with reach `reach`, and collects its neighbours afresh
+    /// (adding it to theirs).
+    pub fn attach(&mut self, bodies: &mut [Body], i: usize, centre: [f64; 2], reach: f64) {
+        let (old, slot) = (bodies[i].cell as usize, bodies[i].slot);
         let new = self.grid.cell_of(centre);
-        if new != old as usize {
-            if let Some(moved) = self.members.swap_remove(old as usize, slot) {
-                self.place[moved as usize][1] = slot;
+        if new != old {
+            if let Some(moved) = self.members.swap_remove(old, slot) {
+                bodies[moved as usize].slot = slot;
             }
-            self.place[i] = [new as u32, self.members.push(new, i as u32)];
+            bodies[i].slot = self.members.push(new, i as u32);
+            bodies[i].cell = new as u32;
         }
         self.anchors[i] = centre;
         self.reach[i] = reach;
-        self.collect(i, true);
+        self.collect(i, new, true);
     }
 
     /// Reach radius of a body of size factor `s` anchored at base radius `r`.
@@ -198,12 +200,6 @@ impl Neighbours {
     #[inline]
     pub fn move_to_front(&mut self, i: usize, k: usize) {
         self.lists.row_mut(i).swap(0, k);
-    }
-
-    /// Body `i`'s anchor cell and its slot there (for checks).
-    #[cfg(test)]
-    pub fn place(&self, i: usize) -> [u32; 2] {
-        self.place[i]
     }
 
     /// The bodies anchored in cell `c` (for checks).

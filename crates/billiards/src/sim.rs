@@ -222,7 +222,8 @@ impl Simulation {
             self.traj.permute(&order);
             self.meter.permute(&order);
         }
-        self.nb.rebuild(&self.traj.bodies, self.traj.radius());
+        let r = self.traj.radius();
+        self.nb.rebuild(&mut self.traj.bodies, r);
     }
 
     /// Body `i` has reached the edge of its reach disk: takes it out of its
@@ -232,7 +233,7 @@ impl Simulation {
         self.nb.detach(i);
         let w = self.traj.wrap_centre(i, &self.frame);
         let reach = self.nb.reach_for(self.traj.bodies[i].s, self.traj.radius());
-        self.nb.attach(i, w, reach);
+        self.nb.attach(&mut self.traj.bodies, i, w, reach);
     }
 
     /// Predicts every body afresh into an empty calendar (at a time origin,
@@ -456,11 +457,10 @@ mod tests {
         sim.anchor_all(true);
         sim.predict_all();
         assert_eq!(sim.state(), before);
-        let cells: Vec<u32> = (0..sim.len()).map(|k| sim.nb.place(k)[0]).collect();
+        let cells: Vec<u32> = sim.traj.bodies.iter().map(|b| b.cell).collect();
         assert!(cells.windows(2).all(|w| w[0] <= w[1]), "bodies not in cell order");
-        for k in 0..sim.len() {
-            let [cell, slot] = sim.nb.place(k);
-            assert_eq!(sim.nb.members(cell as usize)[slot as usize] as usize, k);
+        for (k, b) in sim.traj.bodies.iter().enumerate() {
+            assert_eq!(sim.nb.members(b.cell as usize)[b.slot as usize] as usize, k);
         }
         // The renumbered run goes on without overlaps.
         sim.step(3_000).unwrap();
@@ -481,8 +481,7 @@ mod tests {
             let off = [x[0] - nb.anchor(i)[0], x[1] - nb.anchor(i)[1]];
             let room = nb.reach(i) - b.s * r;
             assert!((off[0] * off[0] + off[1] * off[1]).sqrt() <= room * (1.0 + 1e-9) + 1e-15, "{i} escaped");
-            let [cell, slot] = nb.place(i);
-            assert_eq!(nb.members(cell as usize)[slot as usize] as usize, i);
+            assert_eq!(nb.members(b.cell as usize)[b.slot as usize] as usize, i);
             let mut listed: Vec<u32> = nb.list(i).to_vec();
             listed.sort_unstable();
             let mut expected = Vec::new();

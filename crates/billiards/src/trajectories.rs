@@ -26,6 +26,13 @@ pub(crate) struct Body {
     /// Trajectory counter: bumped when the velocity changes or the centre
     /// jumps by a lattice vector.
     pub ver: u32,
+    /// Cell of the anchor in the neighbour grid, kept by `Neighbours`
+    /// (here, beside the rest of the body, for locality; with it the body
+    /// is 56 bytes, whose index arithmetic is one instruction shorter than
+    /// that of 48).
+    pub cell: u32,
+    /// Position of the body in its cell's list, kept by `Neighbours`.
+    pub slot: u32,
 }
 
 /// The bodies, their original numbering, the clock and the growth law
@@ -76,7 +83,7 @@ impl Trajectories {
                 (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
             };
             let v = [normal(), normal()];
-            bodies.push(Body { x: *p, v, s: sizes[k], ver: 0 });
+            bodies.push(Body { x: *p, v, s: sizes[k], ver: 0, cell: 0, slot: 0 });
         }
         let mut t = Trajectories {
             bodies,
