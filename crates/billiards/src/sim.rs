@@ -49,12 +49,19 @@ const RESOLUTION_FACTOR: f64 = 30.0;
 #[derive(Clone, Debug)]
 pub struct Simulation {
     container: Container,
+    /// The container's frame: the cell grid's parallelogram and periods.
     frame: Frame,
+    /// The container's walls.
     bounds: Boundary,
+    /// The bodies, the clock and the growth law.
     traj: Trajectories,
+    /// The neighbour lists on the cell grid of the anchors.
     nb: Neighbours,
+    /// One event per body.
     cal: Calendar,
+    /// The pressure measurement of the present window.
     meter: Meter,
+    /// Window boundaries, growth rate schedule, stop rules.
     schedule: Schedule,
     /// Pair and wall collisions processed.
     collisions: u64,
