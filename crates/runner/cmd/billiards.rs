@@ -15,7 +15,7 @@ use crate::seeds::{self, Bar, run_items};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use densest_billiards::{
-    ContactKind, Container, GrainThresholds, Grains, Observer, Packing, Progress, StopReason, pack,
+    ContactKind, Container, GrainThresholds, Grains, Observer, Packing, Progress, RateMeter, StopReason, pack,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -152,75 +152,6 @@ struct Output {
     /// Set when a signal stopped the seeds before they jammed.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     interrupted: bool,
-}
-
-/// Reduced pressure from which on the structure is frozen: the dynamics
-/// then slows the growth below the nominal rate (its `FREEZE_PRESSURE`).
-const FROZEN_PRESSURE: f64 = 1e3;
-
-/// Density from which on the disks order: the hard-disk fluid turns
-/// hexatic and solid at φ ≈ 0.70–0.72. The *ordering stretch* of a run, over
-/// which the effective rate is reported, runs from the window that reaches
-/// this density to the last one below [`FROZEN_PRESSURE`].
-const ORDERING_PHI: f64 = 0.70;
-
-/// The effective expansion rate, measured from the window reports.
-///
-/// In a window of `W` collisions with reduced pressure `Z − 1` (the collision
-/// virial), hard disks of diameter `σ` travel, each, a path
-/// `∫v dt = W σ √(2π) / (2 N (Z − 1))` at r.m.s. speed `v` (Enskog: the
-/// collision rate per disk is `2ρσg(σ)√(πkT)` and `Z − 1 = (π/2)ρσ²g(σ)`).
-/// The effective rate is the diameter growth over that path, `Δσ / ∫v dt`:
-/// `E` itself while the speed stays at its rescaled value, less as the
-/// disks heat up between rescalings. Over a stretch of windows it is
-/// `ΣΔσ / Σ∫v dt`; the heating is `Σ∫v dt / (v₀ ΣΔt)`, `v₀` the rescaled speed.
-#[derive(Default)]
-struct RateMeter {
-    /// Mean spacing √(area / n): the rescaled r.m.s. speed per unit time.
-    spacing: f64,
-    n: f64,
-    last_collisions: u64,
-    last_time: f64,
-    /// Sums over the ordering stretch: diameter growth, path, time.
-    growth: f64,
-    path: f64,
-    time: f64,
-}
-
-impl RateMeter {
-    fn new(container: Container, n: usize) -> RateMeter {
-        RateMeter { spacing: (container.area() / n as f64).sqrt(), n: n as f64, ..RateMeter::default() }
-    }
-
-    /// Takes one window's report; returns its effective rate and heating.
-    fn window(&mut self, p: &Progress) -> Option<(f64, f64)> {
-        let collisions = (p.collisions - self.last_collisions) as f64;
-        let dt = p.time - self.last_time;
-        self.last_collisions = p.collisions;
-        self.last_time = p.time;
-        if !(p.pressure > 0.0 && dt > 0.0 && p.rel_growth.is_finite()) {
-            return None;
-        }
-        // Equal disks: φ = nπR²/area, so R = ℓ √(φ/π).
-        let sigma = 2.0 * self.spacing * (p.phi / std::f64::consts::PI).sqrt();
-        let growth = sigma * p.rel_growth;
-        let path = collisions * sigma * (2.0 * std::f64::consts::PI).sqrt() / (2.0 * self.n * p.pressure);
-        if p.phi >= ORDERING_PHI && p.pressure < FROZEN_PRESSURE {
-            self.growth += growth;
-            self.path += path;
-            self.time += dt;
-        }
-        Some((growth / path, path / (self.spacing * dt)))
-    }
-
-    /// Effective rate and heating over the ordering stretch, if the run had one.
-    fn summary(&self) -> (Option<f64>, Option<f64>) {
-        if self.path > 0.0 {
-            (Some(self.growth / self.path), Some(self.path / (self.spacing * self.time)))
-        } else {
-            (None, None)
-        }
-    }
 }
 
 struct Reporter<'a> {
