@@ -38,6 +38,16 @@ use nalgebra::Matrix2;
 /// two bodies and the strain add up to about 1.5 (measured); 3 leaves room.
 const SECOND_ORDER: f64 = 3.0;
 
+/// The second-order error bound of a step, in units of `rho²/R`:
+/// [`SECOND_ORDER`], times `R / r` for the smallest concave arc of radius
+/// `r < R`. Moving a point inside a concave arc sideways by `rho` takes it
+/// `rho² / 2r` closer to the arc, against the linearised gap; convex arcs
+/// and straight edges err the other way or not at all.
+fn second_order(features: &Features, radius: f64) -> f64 {
+    let concave = features.arcs.iter().filter(|(_, convex)| !convex).map(|(a, _)| a.radius);
+    SECOND_ORDER * concave.fold(1.0, |k: f64, r| k.max(radius / r))
+}
+
 /// Settings of the polishing stage.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polish {
@@ -282,6 +292,64 @@ fn spike_side(
     }
 }
 
+/// The points within `reach` of a tip where two concave arcs meet that lie
+/// beyond both arcs (in neither's angular range), each paired with the arc
+/// whose disc it is deeper inside: the contact of that arc is extended past
+/// its end. Outside the shape near the tip is the union of the two discs,
+/// so a point that stays inside one of them stays clear; without it a point
+/// touching the tip head on (tip against tip) would meet no contact at all.
+fn beyond_tips(features: &Features, points: &[Vec2], reach: f64) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let depth = |arc: &Arc, p: Vec2| arc.radius - (p - arc.center).norm();
+    for (i, &(a, ca)) in features.arcs.iter().enumerate() {
+        for (j, &(b, cb)) in features.arcs.iter().enumerate() {
+            if ca || cb || i == j || (a.to - b.from).norm() > 1e-12 * (1.0 + a.to.norm()) {
+                continue;
+            }
+            for (k, &p) in points.iter().enumerate() {
+                let beyond = !a.contains_direction(p - a.center) && !b.contains_direction(p - b.center);
+                if beyond && (p - a.to).norm() <= reach {
+                    out.push(if depth(&a, p) >= depth(&b, p) { (i, k) } else { (j, k) });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The points within `reach` of an outermost tip `T` where two concave
+/// arcs `(i, j)` meet that lie beyond the tip's supporting line (at most
+/// `below` short of it), as `(point, (i, j), T)`. The shape lies inside the
+/// circumscribed circle, so it lies behind the line through `T` across
+/// `T`'s direction: keeping the point beyond that line keeps it clear, the
+/// one constraint needed where a tip meets a tip (the arcs' contacts there
+/// are the intersection of their discs, which forbids free motions).
+fn tip_planes(
+    features: &Features,
+    points: &[Vec2],
+    reach: f64,
+    below: f64,
+) -> Vec<(usize, (usize, usize), Vec2)> {
+    let outermost = features.points.iter().map(|p| p.norm()).fold(0.0, f64::max);
+    let mut out = Vec::new();
+    for (i, &(a, ca)) in features.arcs.iter().enumerate() {
+        for (j, &(b, cb)) in features.arcs.iter().enumerate() {
+            let tip = a.to;
+            let meet = (tip - b.from).norm() <= 1e-12 * (1.0 + tip.norm());
+            if ca || cb || i == j || !meet || tip.norm() < outermost * (1.0 - 1e-12) {
+                continue;
+            }
+            let n = tip / tip.norm();
+            for (k, &p) in points.iter().enumerate() {
+                if (p - tip).norm() <= reach && n.dot(&(p - tip)) >= -below {
+                    out.push((k, (i, j), tip));
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Collects the contacts of a pair whose signed distance lies in
 /// `[-below, cutoff]`.
 fn pair_contacts(features: &Features, pair: &Pair, cutoff: f64, below: f64, out: &mut Vec<Contact>) {
@@ -337,11 +405,24 @@ fn pair_contacts(features: &Features, pair: &Pair, cutoff: f64, below: f64, out:
             }
         }
         // Y's points against X's arcs.
-        for &(a, convex) in &features.arcs {
+        let planes = tip_planes(features, &points, cutoff, below);
+        for &(k, _, tip) in &planes {
+            let normal = tip / tip.norm();
+            if keep(normal.dot(&(points[k] - tip))) {
+                let q = Material { body: x, x: tip };
+                let p = Material { body: y, x: features.points[k] };
+                out.push(Contact::Plane { owner: x, normal, q, p, offset: 0.0 });
+            }
+        }
+        let beyond = beyond_tips(features, &points, cutoff);
+        for (index, &(a, convex)) in features.arcs.iter().enumerate() {
             let sign = if convex { 1.0 } else { -1.0 };
             for (k, &p) in points.iter().enumerate() {
                 let v = p - a.center;
-                if !a.contains_direction(v) {
+                if !a.contains_direction(v) && !beyond.contains(&(index, k)) {
+                    continue;
+                }
+                if planes.iter().any(|&(t, (i, j), _)| t == k && (i == index || j == index)) {
                     continue;
                 }
                 if keep(sign * (v.norm() - a.radius)) {
@@ -442,7 +523,7 @@ pub fn polish(
         let below = 1e-9 * radius;
         // Second-order error of the linearised contacts after a step of
         // size rho: measured at about 1.5 rho²/R on jammed polygons.
-        let margin = SECOND_ORDER * rho * rho / radius;
+        let margin = second_order(&features, radius) * rho * rho / radius;
         let near = Neighbourhood::new(&current, radius);
         contacts.clear();
         let mut found = Vec::new();
@@ -538,6 +619,71 @@ fn step(p: &Packing, layout: &Layout, z: &[f64], rho: f64, radius: f64) -> Packi
     out.wrap();
     out.reduce();
     out
+}
+
+/// The first-order test of a jammed packing: the optimum of the linear
+/// program "minimise `tr ε` over motions of the particles and strains of
+/// the cell inside the unit box (displacements up to the circumradius `R`
+/// per coordinate, rotations up to one radian, strains up to 1/2), particle
+/// 0 held in place, subject to every contact's linearised gap staying
+/// `≥ 0`", where the contacts are the feature pairs that [`polish`]
+/// linearises whose signed distance is at most `contact_tolerance · R`.
+/// Zero (to rounding) when no first-order motion shrinks the cell; negative
+/// otherwise (`-1` when nothing holds the cell at all). `None` if the
+/// linear program fails.
+pub(crate) fn first_order_residual(shape: &Shape, packing: &Packing, contact_tolerance: f64) -> Option<f64> {
+    let radius = shape.circumradius();
+    let features = Features::new(shape);
+    let layout = Layout { n: packing.len() };
+    let mut current = packing.clone();
+    current.wrap();
+    current.reduce();
+    let near = Neighbourhood::new(&current, radius);
+    let (cutoff, below) = (contact_tolerance * radius, 1e-9 * radius);
+    let mut contacts = Vec::new();
+    let mut found = Vec::new();
+    near.for_each_pair(|i, j, pose| {
+        let ri = near.rotation(i);
+        let pair = Pair { index: [i, j], d: rotate(ri, pose.offset), rot: [ri, near.rotation(j)] };
+        found.clear();
+        pair_contacts(&features, &pair, cutoff, below, &mut found);
+        contacts.extend(found.iter().map(|&c| (pair, c)));
+    });
+    // The unknowns in units of the box: displacement R, rotation 1, strain 1/2.
+    let scale = |v: usize| {
+        if v >= layout.strain() {
+            0.5
+        } else if v % 3 == 2 {
+            1.0
+        } else {
+            radius
+        }
+    };
+    let mut lp = Problem::new(OptimizationDirection::Minimize);
+    let e = layout.strain();
+    let vars: Vec<_> = (0..layout.len())
+        .map(|v| {
+            let obj = if v == e || v == e + 1 { 0.5 } else { 0.0 };
+            lp.add_var(obj, if v < 2 { (0.0, 0.0) } else { (-1.0, 1.0) })
+        })
+        .collect();
+    let mut grad = vec![0.0; layout.len()];
+    for (pair, c) in &contacts {
+        c.linearise(pair, &layout, &mut grad);
+        let scaled: Vec<f64> = grad.iter().enumerate().map(|(v, g)| g * scale(v)).collect();
+        let big = scaled.iter().map(|g| g.abs()).fold(0.0, f64::max);
+        if big <= 0.0 {
+            continue;
+        }
+        let terms: Vec<_> = scaled
+            .iter()
+            .enumerate()
+            .filter(|(_, g)| g.abs() > 1e-12 * big)
+            .map(|(v, g)| (vars[v], g / big))
+            .collect();
+        lp.add_constraint(terms.as_slice(), ComparisonOp::Ge, 0.0);
+    }
+    lp.solve().ok().and_then(|o| o.into_solution().ok()).map(|s| s.objective())
 }
 
 #[cfg(test)]

@@ -1,0 +1,173 @@
+//! `densest check [NAME ...] [--quick] [--cases FILE]`: runs the reference
+//! cases (`tests/check.toml`, compiled in) and compares each best density
+//! with its tabulated value from the project's copy of the seed tables.
+//!
+//! The built-in cases run the built-in copies of their run files, so an
+//! installed binary checks itself anywhere. Cases from another file
+//! (`--cases`, or `DENSEST_CHECK_CASES`) name run files relative to the
+//! working directory, falling back to the built-in copies.
+
+use crate::data;
+use crate::input::run_file::plan;
+use crate::reference;
+use crate::seeds::{self, Bar, best_of, run_asc_seeds};
+use anyhow::{Context, Result, anyhow, bail};
+use clap::Args;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `densest check`.
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// Case names to run (default: all, or the quick ones with --quick).
+    names: Vec<String>,
+    /// Only the quick subset that CI runs.
+    #[arg(long)]
+    quick: bool,
+    /// A case file to use instead of the built-in cases (also: DENSEST_CHECK_CASES).
+    #[arg(long, value_name = "FILE")]
+    cases: Option<PathBuf>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Case {
+    name: String,
+    run: PathBuf,
+    reference: String,
+    seeds: u64,
+    tolerance: f64,
+    #[serde(default)]
+    kind: Kind,
+    #[serde(default)]
+    quick: bool,
+}
+
+#[derive(Debug, Deserialize, Default, Clone, Copy, PartialEq)]
+#[serde(rename_all = "snake_case")]
+enum Kind {
+    /// The reference is the optimum: found must be within the tolerance.
+    #[default]
+    Optimum,
+    /// The reference is a value to reach (a published unconverged run).
+    AtLeast,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Cases {
+    case: Vec<Case>,
+}
+
+/// Slack above an optimum allowed for rounding of the tabulated value
+/// (exact values are given to 12–15 digits).
+const ROUNDING_SLACK: f64 = 1e-11;
+
+/// Runs the selected cases; exits 1 if any misses.
+pub fn run(args: CheckArgs) -> Result<ExitCode> {
+    let (name, text, builtin) = match &args.cases {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("{}: cannot read the case file", path.display()))?;
+            (path.display().to_string(), text, false)
+        }
+        None => data::check_cases()?,
+    };
+    let cases: Cases = toml::from_str(&text).map_err(|e| anyhow!("{name}: {e}"))?;
+    for wanted in &args.names {
+        if !cases.case.iter().any(|c| &c.name == wanted) {
+            let known: Vec<&str> = cases.case.iter().map(|c| c.name.as_str()).collect();
+            bail!("no case named {wanted:?} in {name} (known: {})", known.join(", "));
+        }
+    }
+    let selected: Vec<&Case> = cases
+        .case
+        .iter()
+        .filter(|c| if args.names.is_empty() { !args.quick || c.quick } else { args.names.contains(&c.name) })
+        .collect();
+    seeds::install_stop_handler();
+    println!(
+        "{:<26} {:>15} {:>15} {:>11} {:>9} {:>7}  result",
+        "case", "found phi", "tabulated phi", "difference", "tolerance", "seconds"
+    );
+    let mut misses = 0;
+    for case in selected {
+        let entry = reference::find(&case.reference)?;
+        let tab =
+            entry.value().ok_or_else(|| anyhow!("reference {} has no numeric value", case.reference))?;
+        let plan = plan(&resolve(&case.run, builtin), &[], None, Some(case.seeds))?;
+        let t0 = Instant::now();
+        let bar = Bar::new(plan.seeds, "seeds");
+        let results = run_asc_seeds(&plan, None, Some(tab), &bar);
+        bar.finish();
+        let found = best_of(&results).outcome.phi;
+        let diff = found - tab;
+        let ok = match case.kind {
+            Kind::Optimum => diff.abs() <= case.tolerance || (diff > 0.0 && diff <= ROUNDING_SLACK),
+            Kind::AtLeast => diff >= -case.tolerance,
+        };
+        let over = case.kind == Kind::Optimum && diff > case.tolerance.max(ROUNDING_SLACK);
+        let stopped = seeds::stop_requested();
+        if !ok && !stopped {
+            misses += 1;
+        }
+        println!(
+            "{:<26} {:>15.12} {:>15.12} {:>+11.3e} {:>9.1e} {:>7.1}  {}",
+            case.name,
+            found,
+            tab,
+            diff,
+            case.tolerance,
+            t0.elapsed().as_secs_f64(),
+            if ok {
+                "ok"
+            } else if stopped {
+                "interrupted"
+            } else if over {
+                "MISS (above the optimum: an overlap bug?)"
+            } else {
+                "MISS"
+            }
+        );
+        if stopped {
+            println!("interrupted: {} stopped early; the cases after it were not run", case.name);
+            return Ok(seeds::stopped_exit_code());
+        }
+    }
+    if misses > 0 {
+        println!("{misses} case(s) missed");
+        return Ok(ExitCode::from(1));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Where a case's run file is read: among the built-in copies for the
+/// built-in cases; else the path as given, or its built-in copy when there
+/// is no such file.
+fn resolve(p: &Path, builtin: bool) -> PathBuf {
+    let copy = data::builtin_path(&p.to_string_lossy());
+    if builtin || (!p.exists() && data::builtin(&copy).is_some()) { copy } else { p.to_path_buf() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every built-in case names a built-in run file (with its shape), a
+    /// tabulated value, and a positive seed count.
+    #[test]
+    fn built_in_cases_run_from_built_in_files() {
+        let (_, text, builtin) = data::check_cases().unwrap();
+        assert!(builtin);
+        let cases: Cases = toml::from_str(&text).unwrap();
+        assert!(cases.case.iter().any(|c| c.quick));
+        for case in &cases.case {
+            let path = resolve(&case.run, true);
+            assert!(data::builtin(&path).is_some(), "{}", case.name);
+            plan(&path, &[], None, Some(case.seeds)).unwrap();
+            assert!(reference::find(&case.reference).unwrap().value().is_some(), "{}", case.name);
+        }
+    }
+}

@@ -1,0 +1,488 @@
+//! `densest lattice`: the densest packing of one aligned body per site of a
+//! fixed lattice, as a function of the aspect ratio (Ras, Schilling & Weigel 2011).
+//!
+//! One point (`--aspect X`) prints φ, the optimal orientation and the contacts;
+//! a sweep (`--aspect-range A:B:N`) computes the points in parallel and writes
+//! `lattice.csv`, `singular.csv` and a plot `lattice.svg` (φ(X) above, the
+//! orientation below, local maxima and minima marked) into `--out DIR`.
+
+use crate::input::numbers::{Range, parse_positive};
+use crate::input::shape_file::{load_shape, parse_sets};
+use crate::output::write_atomic;
+use crate::render::lattice_plot::{CurvePoint, Extremum, LatticePlot, lattice_plot};
+use crate::seeds::{self, Bar, run_items};
+use anyhow::{Context, Result, anyhow, bail};
+use clap::{Args, ValueEnum};
+use densest_lattice::{
+    Body2, Ellipse, Lattice2, Lattice3, LatticeKind, Rectangle, ShapeBody, plane_packing, spheroid_packing,
+};
+use serde_json::json;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `densest lattice`.
+#[derive(Args, Debug)]
+pub struct LatticeArgs {
+    /// The body: `ellipse`, `rectangle` (2D), `spheroid` (3D), or a shape file
+    /// (TOML) of a convex, centrally symmetric 2D shape.
+    #[arg(long)]
+    shape: String,
+    /// The lattice: `square`, `hexagonal` (2D), `sc`, `bcc`, `fcc` (3D).
+    #[arg(long)]
+    lattice: String,
+    /// Aspect ratio X = length / width (e.g. `4.39`, `1/2`). Ellipse: semi-axes
+    /// X and 1; rectangle: sides X and 1; spheroid: semi-axis X along the axis, 1 across.
+    #[arg(long, value_name = "X", conflicts_with = "aspect_range", allow_hyphen_values = true)]
+    aspect: Option<String>,
+    /// A sweep of N aspect ratios from A to B (e.g. `1/100:100:2000`).
+    #[arg(long, value_name = "A:B:N", allow_hyphen_values = true)]
+    aspect_range: Option<String>,
+    /// Spacing of the sweep points (default: log for spheroids, linear in 2D).
+    #[arg(long, value_enum)]
+    spacing: Option<Spacing>,
+    /// Directory for the sweep's files.
+    #[arg(long, value_name = "DIR", default_value = "lattice-sweep")]
+    out: PathBuf,
+    /// Override a parameter of a shape file, e.g. `--set sides=8`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// How the sweep's aspect ratios are spaced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Spacing {
+    /// Equal steps in X.
+    Linear,
+    /// Equal ratios in X.
+    Log,
+}
+
+/// The body being packed.
+enum Body {
+    Ellipse,
+    Rectangle,
+    Spheroid,
+    File { name: String, body: ShapeBody },
+}
+
+impl Body {
+    fn name(&self) -> &str {
+        match self {
+            Body::Ellipse => "ellipse",
+            Body::Rectangle => "rectangle",
+            Body::Spheroid => "spheroid",
+            Body::File { name, .. } => name,
+        }
+    }
+    fn dim(&self) -> usize {
+        if matches!(self, Body::Spheroid) { 3 } else { 2 }
+    }
+    fn has_aspect(&self) -> bool {
+        !matches!(self, Body::File { .. })
+    }
+}
+
+/// The optimal orientation.
+#[derive(Clone, Copy, Debug)]
+enum Orientation {
+    /// Angle ω of the body's long (x) axis to the lattice x axis, radians in [0, π).
+    Angle(f64),
+    /// Unit vector along the spheroid's symmetry axis.
+    Axis([f64; 3]),
+}
+
+/// One computed point.
+#[derive(Clone, Debug)]
+struct Point {
+    aspect: f64,
+    phi: f64,
+    scale: f64,
+    orientation: Orientation,
+    contacts: Vec<Vec<f64>>,
+}
+
+impl Point {
+    /// The orientation as one number for plots: ω in degrees, or the polar
+    /// angle of the axis from the lattice z axis in degrees.
+    fn orientation_deg(&self) -> f64 {
+        match self.orientation {
+            Orientation::Angle(w) => w.to_degrees(),
+            Orientation::Axis(a) => a[2].clamp(-1.0, 1.0).acos().to_degrees(),
+        }
+    }
+
+    fn json(&self) -> serde_json::Value {
+        let mut v = json!({
+            "aspect": self.aspect,
+            "phi": self.phi,
+            "scale": self.scale,
+            "contacts": self.contacts.len(),
+            "contact_vectors": self.contacts,
+        });
+        match self.orientation {
+            Orientation::Angle(w) => {
+                v["orientation"] = json!(w);
+                v["orientation_deg"] = json!(w.to_degrees());
+            }
+            Orientation::Axis(a) => {
+                v["orientation"] = json!(a);
+                v["axis_polar_deg"] = json!(a[2].clamp(-1.0, 1.0).acos().to_degrees());
+                v["axis_azimuth_deg"] = json!(a[1].atan2(a[0]).to_degrees());
+            }
+        }
+        v
+    }
+}
+
+enum AnyLattice {
+    Plane(Lattice2),
+    Space(Lattice3),
+}
+
+/// Parses `A:B:N` into the sweep's aspect ratios.
+fn parse_range(text: &str, spacing: Spacing) -> Result<Vec<f64>> {
+    let range =
+        Range::parse(text, 10_000_000, "1/100:100:2000").map_err(|e| anyhow!("--aspect-range: {e}"))?;
+    if range.start <= 0.0 {
+        bail!("--aspect-range {text:?}: the aspect ratios must be positive");
+    }
+    Ok(match spacing {
+        Spacing::Linear => range.linear(),
+        Spacing::Log => range.log(),
+    })
+}
+
+fn compute(body: &Body, lattice: &AnyLattice, x: f64) -> Result<Point> {
+    fn plane<B: Body2>(b: &B, l: &Lattice2, x: f64) -> Point {
+        let p = plane_packing(b, l);
+        Point {
+            aspect: x,
+            phi: p.phi,
+            scale: p.scale,
+            orientation: Orientation::Angle(p.omega),
+            contacts: p.contacts.iter().map(|v| vec![v.x + 0.0, v.y + 0.0]).collect(),
+        }
+    }
+    Ok(match (body, lattice) {
+        (Body::Ellipse, AnyLattice::Plane(l)) => plane(&Ellipse::with_aspect(x)?, l, x),
+        (Body::Rectangle, AnyLattice::Plane(l)) => plane(&Rectangle::with_aspect(x)?, l, x),
+        (Body::File { body, .. }, AnyLattice::Plane(l)) => plane(body, l, x),
+        (Body::Spheroid, AnyLattice::Space(l)) => {
+            let p = spheroid_packing(x, l);
+            Point {
+                aspect: x,
+                phi: p.phi,
+                scale: p.scale,
+                orientation: Orientation::Axis([p.axis.x, p.axis.y, p.axis.z]),
+                contacts: p.contacts.iter().map(|v| vec![v.x + 0.0, v.y + 0.0, v.z + 0.0]).collect(),
+            }
+        }
+        _ => bail!("internal error: body and lattice dimensions differ"),
+    })
+}
+
+/// Runs the subcommand.
+pub fn run(args: LatticeArgs) -> Result<ExitCode> {
+    let start = Instant::now();
+    let kind = LatticeKind::parse(&args.lattice)?;
+    let body = match args.shape.as_str() {
+        "ellipse" => Body::Ellipse,
+        "rectangle" => Body::Rectangle,
+        "spheroid" => Body::Spheroid,
+        file => {
+            let path = Path::new(file);
+            if !path.exists() {
+                bail!("--shape {file:?}: not ellipse, rectangle or spheroid, and no such shape file");
+            }
+            let sets = parse_sets(&args.sets)?;
+            let loaded = load_shape(path, &sets)?;
+            let body = ShapeBody::new(&loaded.shape).with_context(|| format!("{}", path.display()))?;
+            Body::File { name: path.display().to_string(), body }
+        }
+    };
+    if !args.sets.is_empty() && body.has_aspect() {
+        bail!("--set applies to shape files only; {} takes --aspect", body.name());
+    }
+    if kind.dim() != body.dim() {
+        bail!(
+            "{} is a {}-dimensional body but the {} lattice is {}-dimensional (2D: square, hexagonal; 3D: sc, bcc, fcc)",
+            body.name(),
+            body.dim(),
+            kind.name(),
+            kind.dim()
+        );
+    }
+    let lattice = match kind {
+        LatticeKind::Square => AnyLattice::Plane(Lattice2::square()),
+        LatticeKind::Hexagonal => AnyLattice::Plane(Lattice2::hexagonal()),
+        LatticeKind::SimpleCubic => AnyLattice::Space(Lattice3::simple_cubic()),
+        LatticeKind::BodyCentredCubic => AnyLattice::Space(Lattice3::body_centred_cubic()),
+        LatticeKind::FaceCentredCubic => AnyLattice::Space(Lattice3::face_centred_cubic()),
+    };
+    if let Some(range) = &args.aspect_range {
+        if !body.has_aspect() {
+            bail!(
+                "--aspect-range needs a family with an aspect ratio (ellipse, rectangle, spheroid); a shape file fixes its own shape"
+            );
+        }
+        let spacing = args.spacing.unwrap_or(if body.dim() == 3 { Spacing::Log } else { Spacing::Linear });
+        let xs = parse_range(range, spacing)?;
+        return sweep(&args, &body, kind, &lattice, &xs, spacing, start);
+    }
+    let x = match (&args.aspect, body.has_aspect()) {
+        (Some(a), true) => parse_positive(a, "--aspect")?,
+        (None, true) => bail!("{} needs --aspect X or --aspect-range A:B:N", body.name()),
+        (Some(_), false) => bail!(
+            "--aspect applies to ellipse, rectangle and spheroid; a shape file fixes its own shape (use --set to change its parameter)"
+        ),
+        (None, false) => 1.0,
+    };
+    let p = compute(&body, &lattice, x)?;
+    if args.json {
+        let mut v = p.json();
+        v["shape"] = json!(body.name());
+        v["lattice"] = json!(kind.name());
+        if !body.has_aspect() {
+            v["aspect"] = serde_json::Value::Null;
+        }
+        v["elapsed_s"] = json!(start.elapsed().as_secs_f64());
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        println!("shape        {}", body.name());
+        println!("lattice      {}", kind.name());
+        if body.has_aspect() {
+            println!("aspect       {}", p.aspect);
+        }
+        println!("phi          {:.15}", p.phi);
+        match p.orientation {
+            Orientation::Angle(w) => println!("orientation  ω = {w:.15} rad = {:.10}°", w.to_degrees()),
+            Orientation::Axis(a) => println!(
+                "orientation  axis ({:.12}, {:.12}, {:.12}), polar {:.8}°, azimuth {:.8}°",
+                a[0],
+                a[1],
+                a[2],
+                a[2].clamp(-1.0, 1.0).acos().to_degrees(),
+                a[1].atan2(a[0]).to_degrees()
+            ),
+        }
+        println!("scale        {:.15}", p.scale);
+        let list: Vec<String> = p
+            .contacts
+            .iter()
+            .map(|c| format!("({})", c.iter().map(|x| fmt_coord(*x)).collect::<Vec<_>>().join(", ")))
+            .collect();
+        println!("contacts     {}: {}", p.contacts.len(), list.join(" "));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn fmt_coord(x: f64) -> String {
+    if (x - x.round()).abs() < 1e-12 { format!("{}", x.round()) } else { format!("{x:.6}") }
+}
+
+/// A local extremum of φ(X) along the sweep, located by golden-section search.
+struct Singular {
+    kind: &'static str,
+    point: Point,
+}
+
+fn sweep(
+    args: &LatticeArgs,
+    body: &Body,
+    kind: LatticeKind,
+    lattice: &AnyLattice,
+    xs: &[f64],
+    spacing: Spacing,
+    start: Instant,
+) -> Result<ExitCode> {
+    seeds::install_stop_handler();
+    let bar = Bar::new(xs.len() as u64, "aspect ratios");
+    let computed = run_items(xs, &bar, |&x| compute(body, lattice, x));
+    bar.finish();
+    let points: Vec<Point> = computed.into_iter().flatten().collect::<Result<_>>()?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let csv_path = args.out.join("lattice.csv");
+    write_atomic(&csv_path, points_csv(body.dim(), &points).as_bytes())?;
+    if seeds::stop_requested() {
+        println!(
+            "interrupted: wrote the {} of {} aspect ratios computed before the stop to {}",
+            points.len(),
+            xs.len(),
+            csv_path.display()
+        );
+        return Ok(seeds::stopped_exit_code());
+    }
+    // Local maxima and minima of the sampled curve, refined between their neighbours.
+    let mut brackets = Vec::new();
+    for i in 1..points.len().saturating_sub(1) {
+        let (a, b, c) = (points[i - 1].phi, points[i].phi, points[i + 1].phi);
+        if b > a && b >= c {
+            brackets.push((true, xs[i - 1], xs[i + 1]));
+        } else if b < a && b <= c {
+            brackets.push((false, xs[i - 1], xs[i + 1]));
+        }
+    }
+    let bar = Bar::new(brackets.len() as u64, "extrema");
+    let refined = run_items(&brackets, &bar, |&(is_max, lo, hi)| {
+        let point = golden(body, lattice, lo, hi, is_max, spacing)?;
+        Ok(Singular { kind: if is_max { "max" } else { "min" }, point })
+    });
+    bar.finish();
+    if seeds::stop_requested() {
+        println!("interrupted while refining the extrema: wrote {} only", csv_path.display());
+        return Ok(seeds::stopped_exit_code());
+    }
+    let singular: Vec<Singular> = refined.into_iter().flatten().collect::<Result<_>>()?;
+
+    let dim = body.dim();
+    let mut sing = String::from("kind,");
+    sing.push_str(if dim == 2 {
+        "aspect,phi,contacts,omega_rad,omega_deg\n"
+    } else {
+        "aspect,phi,contacts,axis_x,axis_y,axis_z,axis_polar_deg\n"
+    });
+    for s in &singular {
+        sing.push_str(s.kind);
+        sing.push(',');
+        csv_row(&mut sing, &s.point);
+    }
+    let sing_path = args.out.join("singular.csv");
+    write_atomic(&sing_path, sing.as_bytes())?;
+    let svg = lattice_plot(&plot_of(body, kind, &points, &singular, spacing == Spacing::Log));
+    let svg_path = args.out.join("lattice.svg");
+    write_atomic(&svg_path, svg.as_bytes())?;
+    let elapsed = start.elapsed().as_secs_f64();
+    if args.json {
+        let v = json!({
+            "shape": body.name(),
+            "lattice": kind.name(),
+            "points": points.iter().map(Point::json).collect::<Vec<_>>(),
+            "singular": singular.iter().map(|s| { let mut v = s.point.json(); v["kind"] = json!(s.kind); v }).collect::<Vec<_>>(),
+            "csv": csv_path,
+            "svg": svg_path,
+            "elapsed_s": elapsed,
+        });
+        println!("{}", serde_json::to_string(&v)?);
+    } else {
+        let best = points.iter().max_by(|a, b| a.phi.total_cmp(&b.phi)).expect("at least 2 points");
+        let worst = points.iter().min_by(|a, b| a.phi.total_cmp(&b.phi)).expect("at least 2 points");
+        println!("{} on {}: {} points in {elapsed:.2} s", body.name(), kind.name(), points.len());
+        println!("  max phi {:.12} at X = {:.10}", best.phi, best.aspect);
+        println!("  min phi {:.12} at X = {:.10}", worst.phi, worst.aspect);
+        println!(
+            "  {} local maxima, {} local minima",
+            singular.iter().filter(|s| s.kind == "max").count(),
+            singular.iter().filter(|s| s.kind == "min").count()
+        );
+        println!("  wrote {}, {}, {}", csv_path.display(), sing_path.display(), svg_path.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `lattice.csv`: one row per point.
+fn points_csv(dim: usize, points: &[Point]) -> String {
+    let mut csv = String::new();
+    if dim == 2 {
+        csv.push_str("aspect,phi,contacts,omega_rad,omega_deg\n");
+    } else {
+        csv.push_str("aspect,phi,contacts,axis_x,axis_y,axis_z,axis_polar_deg\n");
+    }
+    for p in points {
+        csv_row(&mut csv, p);
+    }
+    csv
+}
+
+fn csv_row(out: &mut String, p: &Point) {
+    let _ = write!(out, "{},{},{}", p.aspect, p.phi, p.contacts.len());
+    match p.orientation {
+        Orientation::Angle(w) => {
+            let _ = writeln!(out, ",{w},{}", w.to_degrees());
+        }
+        Orientation::Axis(a) => {
+            let _ =
+                writeln!(out, ",{},{},{},{}", a[0], a[1], a[2], a[2].clamp(-1.0, 1.0).acos().to_degrees());
+        }
+    }
+}
+
+/// Golden-section search for the extremum of φ in `[lo, hi]` (in log X
+/// when the sweep is logarithmic).
+fn golden(
+    body: &Body,
+    lattice: &AnyLattice,
+    lo: f64,
+    hi: f64,
+    is_max: bool,
+    spacing: Spacing,
+) -> Result<Point> {
+    let log = spacing == Spacing::Log;
+    let (to, from) =
+        (move |x: f64| if log { x.ln() } else { x }, move |y: f64| if log { y.exp() } else { y });
+    let score = |p: &Point| if is_max { p.phi } else { -p.phi };
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (to(lo), to(hi));
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let mut pc = compute(body, lattice, from(c))?;
+    let mut pd = compute(body, lattice, from(d))?;
+    for _ in 0..60 {
+        if (b - a).abs() <= 1e-9 * (1.0 + a.abs()) {
+            break;
+        }
+        if score(&pc) >= score(&pd) {
+            b = d;
+            d = c;
+            pd = pc;
+            c = b - g * (b - a);
+            pc = compute(body, lattice, from(c))?;
+        } else {
+            a = c;
+            c = d;
+            pc = pd;
+            d = a + g * (b - a);
+            pd = compute(body, lattice, from(d))?;
+        }
+    }
+    Ok(if score(&pc) >= score(&pd) { pc } else { pd })
+}
+
+/// What the plot shows of a sweep.
+fn plot_of(
+    body: &Body,
+    kind: LatticeKind,
+    points: &[Point],
+    singular: &[Singular],
+    log_x: bool,
+) -> LatticePlot {
+    let curve = |p: &Point| CurvePoint {
+        aspect: p.aspect,
+        phi: p.phi,
+        orientation_deg: p.orientation_deg(),
+        contacts: p.contacts.len(),
+    };
+    let references = match body {
+        Body::Ellipse => vec![(PI / 12f64.sqrt(), "π/√12")],
+        Body::Rectangle => vec![(1.0, "1")],
+        Body::Spheroid => vec![(PI / 18f64.sqrt(), "π/√18"), (PI / 6.0, "π/6")],
+        Body::File { .. } => Vec::new(),
+    };
+    LatticePlot {
+        body: body.name().to_string(),
+        lattice: kind.name().to_string(),
+        planar: body.dim() == 2,
+        points: points.iter().map(curve).collect(),
+        extrema: singular
+            .iter()
+            .map(|s| Extremum { is_max: s.kind == "max", point: curve(&s.point) })
+            .collect(),
+        references,
+        log_x,
+    }
+}
