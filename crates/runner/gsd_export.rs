@@ -11,7 +11,7 @@
 
 use crate::input::packing_file::PackingJson;
 use anyhow::{Context, Result, anyhow, bail};
-use densest_shapes::{Edge, Shape, Vec2};
+use densest_shapes::{Edge, Motion, Shape, Vec2};
 use hoomd_gsd::file_layer::GsdFile;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -69,8 +69,8 @@ pub fn write(path: &Path, json: &PackingJson, shape: &Shape) -> Result<()> {
     }
     // Rotate so that a lies along +x; b then has positive y.
     let rotation = -a.y.atan2(a.x);
-    let (c, s) = (rotation.cos(), rotation.sin());
-    let rot = |v: Vec2| Vec2::new(c * v.x - s * v.y, s * v.x + c * v.y);
+    let turn = Motion::from_angle(rotation, Vec2::zeros());
+    let rot = |v: Vec2| turn.rotate(v);
     let (a, b) = (Vec2::new(a.norm(), 0.0), rot(b));
     let (lx, ly) = (a.x, b.y);
     if !(lx > 0.0 && ly > 0.0) {

@@ -28,7 +28,7 @@
 //! packing) is polished like any other.
 
 use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE};
-use densest_shapes::{Arc, Edge, Motion, Shape, Vec2};
+use densest_shapes::{Arc, Edge, Motion, Pose, Shape, Vec2};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
 use nalgebra::Matrix2;
 
@@ -176,6 +176,14 @@ impl Pair {
         let place =
             [Motion { offset: Vec2::zeros(), cos: c0, sin: s0 }, Motion { offset: d, cos: c1, sin: s1 }];
         Pair { index, place }
+    }
+
+    /// Particles `i` and `j` of a neighbourhood, `pose` placing `j` in
+    /// `i`'s frame, as a pair in the world frame with `i` at the origin.
+    fn of(near: &Neighbourhood, i: usize, j: usize, pose: Pose) -> Pair {
+        let ri = near.rotation(i);
+        let d = Motion { offset: Vec2::zeros(), cos: ri.0, sin: ri.1 }.rotate(pose.offset);
+        Pair::new([i, j], d, [ri, near.rotation(j)])
     }
 
     fn centre(&self, body: usize) -> Vec2 {
@@ -528,9 +536,7 @@ pub fn polish(
         contacts.clear();
         let mut found = Vec::new();
         near.for_each_pair(|i, j, pose| {
-            let ri = near.rotation(i);
-            let d = Motion { offset: Vec2::zeros(), cos: ri.0, sin: ri.1 }.rotate(pose.offset);
-            let pair = Pair::new([i, j], d, [ri, near.rotation(j)]);
+            let pair = Pair::of(&near, i, j, pose);
             found.clear();
             pair_contacts(&features, &pair, cutoff, below, &mut found);
             contacts.extend(found.iter().map(|&c| (pair, c)));
@@ -643,8 +649,7 @@ pub(crate) fn first_order_residual(shape: &Shape, packing: &Packing, contact_tol
     let mut contacts = Vec::new();
     let mut found = Vec::new();
     near.for_each_pair(|i, j, pose| {
-        let ri = near.rotation(i);
-        let pair = Pair { index: [i, j], d: rotate(ri, pose.offset), rot: [ri, near.rotation(j)] };
+        let pair = Pair::of(&near, i, j, pose);
         found.clear();
         pair_contacts(&features, &pair, cutoff, below, &mut found);
         contacts.extend(found.iter().map(|&c| (pair, c)));

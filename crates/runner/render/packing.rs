@@ -3,7 +3,7 @@
 
 use crate::render::svg::Canvas;
 use densest_asc::Packing;
-use densest_shapes::{Edge, Shape, Vec2};
+use densest_shapes::{Edge, Motion, Shape, Vec2};
 use std::fmt::Write;
 
 /// Colours per basis index (colour-blind-safe palette, cycled).
@@ -13,10 +13,10 @@ const PALETTE: [&str; 8] =
 /// SVG path data of a shape placed at `p` with angle `theta` (spikes
 /// separately, as they have no area).
 fn outline_path(shape: &Shape, p: Vec2, theta: f64) -> (String, Vec<(Vec2, Vec2)>) {
-    let (s, c) = theta.sin_cos();
+    let place = Motion::from_angle(theta, p);
     let mut d = String::new();
     for (k, e) in shape.boundary().iter().enumerate() {
-        let e = e.transformed(c, s, p);
+        let e = e.transformed(place.cos, place.sin, place.offset);
         if k == 0 {
             let f = e.from();
             let _ = write!(d, "M{:.6} {:.6}", f.x, f.y);
@@ -35,14 +35,7 @@ fn outline_path(shape: &Shape, p: Vec2, theta: f64) -> (String, Vec<(Vec2, Vec2)
         }
     }
     d.push('Z');
-    let spikes = shape
-        .spikes()
-        .iter()
-        .map(|sp| {
-            let f = |q: Vec2| Vec2::new(c * q.x - s * q.y + p.x, s * q.x + c * q.y + p.y);
-            (f(sp.from), f(sp.to))
-        })
-        .collect();
+    let spikes = shape.spikes().iter().map(|sp| (place.apply(sp.from), place.apply(sp.to))).collect();
     (d, spikes)
 }
 
