@@ -437,7 +437,8 @@ impl<'a> SeedSearch<'a> {
             random_start_with(shape, n, self.start_density, kind, rng)
         };
         let state = Box::new(Search::continuing(shape, start, totals, best_phi_all));
-        let run = StageRun::new(self.quench_stage(q, single), &state);
+        let mut run = StageRun::new(self.quench_stage(q, single), &state);
+        run.rotate_all = kind == StartKind::Spread;
         self.step = Step::Quench { q, single, state, run, best };
     }
 
@@ -512,6 +513,9 @@ struct StageRun {
     expansion: f64,
     /// The next cycle's number, from 1.
     cycle: usize,
+    /// A trial rotation turns every particle by the same angle (a quench
+    /// from a [`StartKind::Spread`] start keeps its turns).
+    rotate_all: bool,
 }
 
 impl StageRun {
@@ -523,6 +527,7 @@ impl StageRun {
             start_best: state.best_phi,
             expansion: stage.reexpansion,
             cycle: 1,
+            rotate_all: false,
         }
     }
 }
@@ -660,7 +665,7 @@ impl<'a> Search<'a> {
         }
         let cycle = run.cycle;
         run.cycle += 1;
-        self.movements(stage, &mut run.sizes, rng);
+        self.movements(stage, &mut run.sizes, run.rotate_all, rng);
         self.strain(&mut run.strain, rng);
         self.cycles += 1;
         let phi = self.packing.density(self.area);
@@ -722,7 +727,7 @@ impl<'a> Search<'a> {
         self.restart_from(self.best.clone());
     }
 
-    fn movements<R: Rng>(&mut self, stage: &Stage, sizes: &mut MoveSizes, rng: &mut R) {
+    fn movements<R: Rng>(&mut self, stage: &Stage, sizes: &mut MoveSizes, rotate_all: bool, rng: &mut R) {
         let n = self.packing.len();
         for _ in 0..stage.moves_per_particle {
             for i in 0..n {
@@ -731,7 +736,11 @@ impl<'a> Search<'a> {
                 let p = self.near.position(i);
                 let (c, s) = self.near.rotation(i);
                 let partner = i ^ 1;
-                if rotate && stage.paired_rotations && partner < n {
+                if rotate && rotate_all {
+                    let dtheta = sizes.rotation * (2.0 * rng.random::<f64>() - 1.0);
+                    let ok = self.rotate_all(dtheta);
+                    sizes.record_rotation(ok);
+                } else if rotate && stage.paired_rotations && partner < n {
                     let dtheta = sizes.rotation * (2.0 * rng.random::<f64>() - 1.0);
                     let ok = self.rotate_pair(i, partner, dtheta);
                     sizes.record_rotation(ok);
@@ -794,6 +803,28 @@ impl<'a> Search<'a> {
         true
     }
 
+    /// Turns every particle by `dtheta` (each about its own centroid) if
+    /// that creates no overlap; returns whether it was kept.
+    fn rotate_all(&mut self, dtheta: f64) -> bool {
+        for i in 0..self.packing.len() {
+            let p = self.near.position(i);
+            let (s2, c2) = (self.packing.angle[i] + dtheta).sin_cos();
+            if self.near.particle_overlaps_from(self.shape, i, p, c2, s2, &mut self.move_blockers[i]) {
+                for j in 0..i {
+                    let (s, c) = self.packing.angle[j].sin_cos();
+                    let pj = self.near.position(j);
+                    self.near.set_particle(j, pj, c, s);
+                }
+                return false;
+            }
+            self.near.set_particle(i, p, c2, s2);
+        }
+        for a in &mut self.packing.angle {
+            *a = (*a + dtheta).rem_euclid(std::f64::consts::TAU);
+        }
+        true
+    }
+
     fn strain<R: Rng>(&mut self, strain: &mut StrainStep, rng: &mut R) {
         let mut max = strain.max;
         // The attempts differ only in the lattice: particles, angles and
@@ -820,5 +851,34 @@ impl<'a> Search<'a> {
             max *= strain.shrink;
         }
         strain.record_failure();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::start::random_start_with;
+    use densest_shapes::families;
+    use rand::SeedableRng;
+
+    #[test]
+    fn rotating_all_together_keeps_the_turns_and_never_overlaps() {
+        let shape = families::curved_triangle(0.7).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let start = random_start_with(&shape, 4, 0.5, StartKind::Spread, &mut rng);
+        let tau = std::f64::consts::TAU;
+        let turns =
+            |p: &Packing| -> Vec<f64> { p.angle.iter().map(|a| (a - p.angle[0]).rem_euclid(tau)).collect() };
+        let before = turns(&start);
+        let mut state = Search::new(&shape, start);
+        let stage = Stage { rotation_probability: 1.0, ..Stage::default() };
+        let mut sizes = MoveSizes::new(0.1, 0.5, state.radius);
+        state.movements(&stage, &mut sizes, true, &mut rng);
+        assert!(state.packing.angle != state.best.angle, "some rotations were kept");
+        for (a, b) in turns(&state.packing).iter().zip(&before) {
+            let d = (a - b).rem_euclid(tau);
+            assert!(d.min(tau - d) < 1e-9, "{a} vs {b}");
+        }
+        assert!(!Neighbourhood::new(&state.packing, state.radius).any_overlap(&shape));
     }
 }

@@ -1,9 +1,15 @@
 //! Initial packings: dilute random ones, or a given one.
 
 use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE, wrap_unit};
+use crate::symmetry::PointGroup;
 use densest_shapes::{Shape, Vec2};
 use nalgebra::Matrix2;
 use rand::Rng;
+use std::f64::consts::{PI, TAU};
+
+/// Tolerance (relative to the circumradius) of the shape's point group
+/// for [`StartKind::Spread`].
+const SYMMETRY_TOLERANCE: f64 = 1e-7;
 
 /// How the random starts of the quenches are made.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -28,6 +34,16 @@ pub enum StartKind {
     /// Quenches alternate between `InvertedLattice` (first, third, …) and
     /// `Random` (second, fourth, …), so both kinds of structure are tried.
     Alternate,
+    /// Random positions; particle `i` of `N` turned from particle 0 by
+    /// `i · 2π / (k N)`, for a shape with `k`-fold rotational symmetry: the
+    /// orientations are spread evenly over the shape's period `2π / k`.
+    /// For odd `k` and even `N`, particles `i` and `i + N/2` differ by
+    /// `π / k`, the same as by `π`, so the start holds inverted pairs
+    /// (`N = 2` is [`StartKind::InvertedPairs`]); for a shape without
+    /// rotational symmetry (`k = 1`) the turns are those of an `N`-fold
+    /// rotation. The quench turns all particles together, keeping the
+    /// spread.
+    Spread,
 }
 
 impl StartKind {
@@ -59,8 +75,8 @@ pub(crate) fn inverted_copies(shape: &Shape, single: &Packing, n: usize, axis: u
             let mut f = f0;
             f[axis] = (f0[axis] + i as f64) / n as f64;
             packing.frac.push(wrap_unit(f));
-            let turn = if i % 2 == 1 { std::f64::consts::PI } else { 0.0 };
-            packing.angle.push((a0 + turn).rem_euclid(std::f64::consts::TAU));
+            let turn = if i % 2 == 1 { PI } else { 0.0 };
+            packing.angle.push((a0 + turn).rem_euclid(TAU));
         }
         if stretch > 1e6 || !Neighbourhood::new(&packing, radius).any_overlap_within(shape, SEARCH_TOLERANCE)
         {
@@ -79,7 +95,7 @@ pub fn random_start<R: Rng>(shape: &Shape, n: usize, phi: f64, rng: &mut R) -> P
 }
 
 /// [`random_start`] with the orientations drawn as `kind` says
-/// (`InvertedPairs`; every other kind counts as `Random` here).
+/// (`InvertedPairs` or `Spread`; every other kind counts as `Random` here).
 pub(crate) fn random_start_with<R: Rng>(
     shape: &Shape,
     n: usize,
@@ -88,6 +104,10 @@ pub(crate) fn random_start_with<R: Rng>(
     rng: &mut R,
 ) -> Packing {
     let radius = shape.circumradius();
+    let spread = match kind {
+        StartKind::Spread => TAU / (PointGroup::of(shape, SYMMETRY_TOLERANCE).rotations * n) as f64,
+        _ => 0.0,
+    };
     // A cell side of at least 2R keeps a particle clear of its own images.
     let mut side = (n as f64 * shape.area() / phi).sqrt().max(2.0 * radius * 1.01);
     loop {
@@ -100,9 +120,11 @@ pub(crate) fn random_start_with<R: Rng>(
             for _ in 0..1000 {
                 let f = Vec2::new(rng.random::<f64>(), rng.random::<f64>());
                 let a = if inverted {
-                    (packing.angle[i - 1] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    (packing.angle[i - 1] + PI).rem_euclid(TAU)
+                } else if kind == StartKind::Spread && i > 0 {
+                    (packing.angle[0] + i as f64 * spread).rem_euclid(TAU)
                 } else {
-                    rng.random::<f64>() * std::f64::consts::TAU
+                    rng.random::<f64>() * TAU
                 };
                 packing.frac.push(f);
                 packing.angle.push(a);
@@ -163,5 +185,26 @@ mod tests {
         assert!(!Neighbourhood::new(&p, crescent.circumradius()).any_overlap(&crescent));
         assert_eq!(StartKind::Alternate.for_start(0), StartKind::InvertedLattice);
         assert_eq!(StartKind::Alternate.for_start(1), StartKind::Random);
+    }
+
+    #[test]
+    fn spread_starts_turn_by_the_period_over_n() {
+        // (shape, rotation order k): turns of 2π / (k N) from particle 0.
+        let cases = [(families::curved_triangle(0.3).unwrap(), 3), (families::moon(-0.5).unwrap(), 1)];
+        for (shape, k) in cases {
+            for n in [2, 3, 4] {
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+                let p = random_start_with(&shape, n, 0.2, StartKind::Spread, &mut rng);
+                assert!(!Neighbourhood::new(&p, shape.circumradius()).any_overlap(&shape));
+                for i in 1..n {
+                    let turn = (p.angle[i] - p.angle[0]).rem_euclid(TAU);
+                    let want = i as f64 * TAU / (k * n) as f64;
+                    assert!((turn - want).abs() < 1e-12, "{} N={n} i={i}: {turn} vs {want}", shape.label());
+                }
+            }
+        }
+        // For a 3-fold shape, N = 2 turns by π/3, which is π modulo its period.
+        let turn = TAU / 6.0;
+        assert!(((PI - turn) % (TAU / 3.0)).abs() < 1e-12);
     }
 }
