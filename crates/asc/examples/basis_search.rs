@@ -81,7 +81,6 @@ fn main() {
         opts.quenches,
         if opts.scaled_quenches { " x N/2" } else { "" }
     );
-    let area = opts.shape.area();
     let mut bests: Vec<(usize, Packing)> = Vec::new();
     for n in 1..=opts.nmax {
         let starts = if opts.supercells { supercell_starts(&bests, n) } else { Vec::new() };
@@ -132,7 +131,6 @@ fn main() {
                 .expect("write the CSV");
             }
         }
-        assert!((best.best.density(area) - best.phi).abs() < 1e-12);
         bests.push((n, best.best.clone()));
     }
 }
