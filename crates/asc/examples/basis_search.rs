@@ -123,12 +123,13 @@ fn main() {
         for r in &results {
             println!("    seed {}  {:.7}  {:6.1} s", r.seed, r.phi, r.seconds);
             if let Some(file) = csv.as_mut() {
-                writeln!(
-                    file,
-                    "{},{},{},{},{n},{},{:.10},{:.2}",
+                // One write per row, so that runs appending to the same file
+                // concurrently do not interleave within a row.
+                let row = format!(
+                    "{},{},{},{},{n},{},{:.10},{:.2}\n",
                     opts.shape_name, opts.supercells, opts.starts_name, quenches, r.seed, r.phi, r.seconds
-                )
-                .expect("write the CSV");
+                );
+                file.write_all(row.as_bytes()).expect("write the CSV");
             }
         }
         bests.push((n, best.best.clone()));

@@ -75,8 +75,13 @@
 //!   lattice) instead of 0.8867811 at `N = 3`; moon `k = 0.5` 0.9123139
 //!   instead of 0.9192568 at `N = 3`. Not a default: an option.
 //! - **More quenches** (`8 · N / 2` at `N ≥ 2`: 12 at `N = 3`, 16 at
-//!   `N = 4`) reach the same best φ on curved triangles `k = 0.3` and
-//!   `0.7`; at `k = 0.3`, `N = 4`, 4/4 seeds instead of 3/4. Not a default.
+//!   `N = 4`; with supercell starts) reach the same best φ at even `N` on
+//!   curved triangles `k = 0.1`, `0.3`, `0.7`, heptagon and both moons, with
+//!   more seeds there (`k = 0.3` `N = 4` 3/4 → 4/4, moon `k = 0.5` `N = 3`
+//!   2/4 → 4/4) at up to twice the time; at `N = 3`, where no seed agrees
+//!   with another on the low-symmetry `p1` optima, they move the best
+//!   either way: `k = 0.1` 0.8587444 → 0.8589122, crescent 0.8867811 →
+//!   0.8857195. Not a default.
 //!
 //! # Example
 //! ```
