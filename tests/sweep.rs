@@ -1,5 +1,6 @@
 //! `densest sweep`: resuming after `kill -9`, the row workspace and its
-//! collection, refusing to mix two sweeps in one directory.
+//! collection, refusing to mix two sweeps in one directory or to reuse a
+//! point set up with other settings, the lock on a directory in use.
 
 use crate::util::{densest, root};
 use std::path::{Path, PathBuf};
@@ -131,5 +132,93 @@ fn a_directory_holding_another_sweep_is_refused() {
         densest(&["sweep", "shapes/fat_cross.toml", "--param", "w=0.3", "--seeds", "2", "--out", out]);
     let err = String::from_utf8_lossy(&more_seeds.stderr);
     assert_eq!(more_seeds.status.code(), Some(2), "{err}");
-    assert!(err.contains("w0.3_N1/value.json: this point was set up with other values"), "{err}");
+    assert!(err.contains("w0.3_N1/value.json: seeds: 1 → 2"), "{err}");
+    assert!(err.contains("--recompute"), "{err}");
+}
+
+/// The value of `key` in the one data row of a sweep's CSV.
+fn csv_value(dir: &Path, key: &str) -> String {
+    let text = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert!(lines.next().is_none(), "{text}");
+    row[header.iter().position(|h| *h == key).unwrap()].to_string()
+}
+
+/// The reproduction: a point swept with a one-cycle schedule is not
+/// reused by a sweep of the full schedule into the same directory; it is
+/// refused with what differs, and recomputed with `--recompute`.
+#[test]
+fn a_point_set_up_with_another_schedule_is_refused_then_recomputed() {
+    let dir = fresh_dir("schedule");
+    let out = dir.to_str().unwrap();
+    let quick =
+        densest(&["sweep", "tests/inputs/fat_cross_one_cycle.run.toml", "--param", "w=0.3", "--out", out]);
+    assert!(quick.status.success(), "{}", String::from_utf8_lossy(&quick.stderr));
+    let quick_phi: f64 = csv_value(&dir, "phi").parse().unwrap();
+    let value = std::fs::read_to_string(dir.join("workspace/w0.3_N1/value.json")).unwrap();
+    for key in ["\"version\"", "\"schedule\"", "\"max_cycles\": 1,", "\"edges\"", "\"start_density\""] {
+        assert!(value.contains(key), "value.json lacks {key}: {value}");
+    }
+    let full = ["sweep", "shapes/fat_cross.toml", "--param", "w=0.3", "--seeds", "1", "--out", out];
+    let refused = densest(&full);
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{err}");
+    assert!(err.contains("w0.3_N1/value.json: schedule.fine_tune: null"), "{err}");
+    assert!(err.contains("schedule.main.max_cycles: 1 → 20000"), "{err}");
+    assert!(err.contains("--recompute"), "{err}");
+    assert_eq!(csv_value(&dir, "phi").parse::<f64>().unwrap(), quick_phi, "a refused sweep changed the CSV");
+    let recomputed = densest(&[&full[..], &["--recompute"]].concat());
+    let stdout = String::from_utf8_lossy(&recomputed.stdout);
+    assert!(recomputed.status.success(), "{}", String::from_utf8_lossy(&recomputed.stderr));
+    assert!(stdout.contains("w0.3_N1: set up with other settings"), "{stdout}");
+    assert!(!stdout.contains("skipped"), "{stdout}");
+    let phi: f64 = csv_value(&dir, "phi").parse().unwrap();
+    assert!(phi > quick_phi + 0.1, "φ {phi} after the full schedule, {quick_phi} after one cycle");
+    assert!(!dir.join("inputs/run.toml").exists(), "the one-cycle run file is still among the inputs");
+    let info = std::fs::read_to_string(dir.join("sweep.json")).unwrap();
+    assert!(info.contains("shapes/fat_cross.toml"), "{info}");
+    // A run point checks its value file against the inputs it would run.
+    let again = densest(&full);
+    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    assert!(String::from_utf8_lossy(&again.stdout).contains("finished earlier, skipped"));
+}
+
+#[test]
+fn a_sweep_into_a_directory_in_use_stops_with_a_message() {
+    let dir = fresh_dir("locked");
+    std::fs::create_dir_all(&dir).unwrap();
+    let lock = std::fs::File::create(dir.join(".densest.lock")).unwrap();
+    lock.try_lock().expect("the test takes the lock");
+    let out = densest(&[
+        "sweep",
+        "shapes/fat_cross.toml",
+        "--param",
+        "w=0.3",
+        "--seeds",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("another `densest sweep` is running in this sweep directory"), "{err}");
+    assert!(!dir.join("workspace").exists(), "a refused sweep wrote its points");
+    let collect = densest(&["sweep", "--collect", dir.to_str().unwrap()]);
+    assert_eq!(collect.status.code(), Some(2), "{}", String::from_utf8_lossy(&collect.stderr));
+    drop(lock);
+}
+
+#[test]
+fn an_output_that_cannot_be_written_is_refused_before_the_search() {
+    let dir = fresh_dir("occupied");
+    std::fs::create_dir_all(dir.parent().unwrap()).unwrap();
+    std::fs::write(&dir, "a file where the sweep directory should be").unwrap();
+    let t0 = Instant::now();
+    let out = densest(&["sweep", SWEEP, "--out", dir.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("exists and is not a directory"), "{err}");
+    assert!(t0.elapsed() < Duration::from_secs(10), "refused only after {:?}", t0.elapsed());
 }

@@ -5,21 +5,32 @@
 //!
 //! ```text
 //! DIR/inputs/          copies of the base run file and shape file
-//! DIR/workspace/POINT/ value.json (immutable: params, basis, seeds),
+//! DIR/workspace/POINT/ value.json (the point's setup: see [`setup::Setup`]),
 //!                      best.json/svg/png and, written last, result.json
 //! DIR/workflow.toml    row's action: `densest sweep --point DIR/workspace/POINT`
 //! DIR/sweep.csv, sweep.svg/png, contact_sheet.svg/png
 //! ```
 //!
-//! A point is finished when its `result.json` exists; every file is written
-//! atomically, so a rerun after a crash or `kill -9` skips finished points
-//! and redoes only the one that was cut short.
+//! A point's `value.json` records everything its result depends on (see
+//! [`setup::Setup`]). A point is finished when its `result.json` records the
+//! same setup; every file is written atomically, so a rerun after a crash or
+//! `kill -9` skips finished points and redoes only the one that was cut
+//! short. A rerun with other settings never reuses a point: it refuses,
+//! naming what differs, unless `--recompute` is given, which recomputes the
+//! points whose setup changed.
+//!
+//! A sweep (or `--workspace`) holds an exclusive advisory lock on DIR for
+//! as long as it runs; `--point` and `--collect` hold a shared one (and
+//! `--point` an exclusive one on its point directory), so a second sweep
+//! into a directory in use stops at once with a message.
+
+mod setup;
 
 use crate::input::packing_file::PackingJson;
 use crate::input::run_file::{RunPlan, load_run, load_start, plan_from_text};
-use crate::input::sweep_file::{PointValue, SweepSpec, check_basis, from_command_line, parse_sweep};
+use crate::input::sweep_file::{SweepSpec, check_basis, check_seeds, from_command_line, parse_sweep};
 use crate::input::{Kind, read_toml};
-use crate::output::{write_atomic, write_packing};
+use crate::output::{DirLock, LockMode, lock_dir, prepare_dir, write_atomic, write_packing};
 use crate::reference;
 use crate::render::{self, plot::Series, plot::Tabulated, plot::sweep_plot};
 use crate::seeds::{self, Bar, best_of, run_asc_seeds};
@@ -27,6 +38,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use densest_asc::Packing;
 use serde::{Deserialize, Serialize};
+use setup::Setup;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -59,6 +71,10 @@ pub struct SweepArgs {
     /// Run one point directory of a workspace (what row's action calls).
     #[arg(long, value_name = "POINT_DIR", conflicts_with_all = ["params", "basis", "seeds", "out", "workspace"])]
     point: Option<PathBuf>,
+    /// Recompute the points of DIR that were set up with other settings
+    /// (their old results are deleted) instead of refusing to run.
+    #[arg(long, conflicts_with_all = ["collect", "point"])]
+    recompute: bool,
 }
 
 /// What `sweep.json` records about the sweep as a whole.
@@ -72,12 +88,12 @@ struct SweepInfo {
     source: String,
 }
 
-/// A finished point (`result.json`).
+/// A finished point (`result.json`): its setup and what came of it.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PointResult {
     #[serde(flatten)]
-    value: PointValue,
+    value: Setup,
     phi: f64,
     best_seed: u64,
     elapsed_s: f64,
@@ -110,9 +126,19 @@ const WORKSPACE: &str = "workspace";
 const VALUE: &str = "value.json";
 const RESULT: &str = "result.json";
 
+/// The error when another sweep holds the sweep directory.
+const BUSY: &str = "another `densest sweep` is running in this sweep directory (it holds the lock); wait for it to end, or use another --out";
+
+/// The files of a point that come from its result.
+const POINT_OUTPUTS: [&str; 4] = [RESULT, "best.json", "best.svg", "best.png"];
+
 /// Runs `densest sweep`.
 pub fn run(args: SweepArgs) -> Result<ExitCode> {
     if let Some(point) = &args.point {
+        let root = point.parent().and_then(Path::parent).unwrap_or(Path::new("."));
+        let _sweep = lock_dir(root, LockMode::Shared, BUSY)?;
+        let _point =
+            lock_dir(point, LockMode::Exclusive, "another `densest sweep --point` is running this point")?;
         seeds::install_stop_handler();
         return Ok(match run_point(point)? {
             Some(_) => ExitCode::SUCCESS,
@@ -120,6 +146,10 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
         });
     }
     if let Some(dir) = &args.collect {
+        if !dir.is_dir() {
+            bail!("{}: not a sweep directory", dir.display());
+        }
+        let _lock = lock_dir(dir, LockMode::Shared, BUSY)?;
         return collect(dir, true);
     }
     let file = args.file.as_ref().expect("clap requires a mode");
@@ -135,6 +165,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
                 }
             }
         }
+        spec.check().map_err(|e| anyhow!("{}: {e}", spec.name))?;
         spec
     } else {
         from_command_line(file, &args.params, &[], None)?
@@ -142,29 +173,32 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     if !args.basis.is_empty() {
         check_basis(&args.basis).map_err(|e| anyhow!("--basis: {e}"))?;
         spec.basis = args.basis.clone();
+        spec.check().map_err(|e| anyhow!("{}: {e}", spec.name))?;
     }
     if let Some(seeds) = args.seeds {
-        if seeds == 0 {
-            bail!("--seeds 0: must be at least 1");
-        }
+        check_seeds(seeds).map_err(|e| anyhow!("--seeds {seeds}: {e}"))?;
         spec.seeds = Some(seeds);
     }
     let name = file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "sweep".into());
     if let Some(dir) = &args.workspace {
-        let points = prepare(&spec, dir)?;
+        prepare_dir(dir)?;
+        let _lock = lock_dir(dir, LockMode::Exclusive, BUSY)?;
+        let points = prepare(&spec, dir, args.recompute)?;
         println!("wrote a row workspace with {} points in {}", points.len(), dir.display());
         println!("submit it with:  cd {} && row submit", dir.display());
         println!("gather it with:  densest sweep --collect {}", dir.display());
         return Ok(ExitCode::SUCCESS);
     }
     let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(name));
-    let points = prepare(&spec, &dir)?;
+    prepare_dir(&dir)?;
+    let _lock: DirLock = lock_dir(&dir, LockMode::Exclusive, BUSY)?;
+    let points = prepare(&spec, &dir, args.recompute)?;
     seeds::install_stop_handler();
     let t0 = Instant::now();
     let total = points.len();
     for (i, point) in points.iter().enumerate() {
         let label = point.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        if point.join(RESULT).exists() {
+        if finished(point).is_some() {
             println!("[{}/{total}] {label}: finished earlier, skipped", i + 1);
             continue;
         }
@@ -189,33 +223,99 @@ fn summary(r: &PointResult) -> String {
     s
 }
 
+/// Most points and differences listed when a rerun is refused.
+const LISTED: usize = 4;
+
 /// Writes (or checks) the sweep directory: inputs, workflow, one directory
 /// per point with its value file. Returns the point directories in order.
-fn prepare(spec: &SweepSpec, dir: &Path) -> Result<Vec<PathBuf>> {
+/// A directory set up with other inputs, or a point with another setup, is
+/// refused with what differs, unless `recompute` (then the inputs are
+/// replaced, and the results of every point whose setup changed deleted).
+fn prepare(spec: &SweepSpec, dir: &Path, recompute: bool) -> Result<Vec<PathBuf>> {
     let (kind, text) = read_toml(&spec.base)?;
     let plan_of = |sets: &[(String, f64)]| plan_from_text(&spec.base, kind, &text, sets);
     let plan = plan_of(&[])?;
     let points = spec.points(plan.basis, plan.seeds);
     // Every point must build before anything is written or run.
+    let mut setups = Vec::new();
     for point in &points {
-        let mut p =
-            plan_of(&point.sets()).map_err(|e| anyhow!("{}: point {}: {e:#}", spec.name, point.label()))?;
+        let fail = |e: anyhow::Error| anyhow!("{}: point {}: {e:#}", spec.name, point.label());
+        check_seeds(point.seeds).map_err(|e| fail(anyhow!("seeds = {}: {e}", point.seeds)))?;
+        let mut p = plan_of(&point.sets()).map_err(fail)?;
         p.basis = point.basis;
-        load_start(&p).map_err(|e| anyhow!("{}: point {}: {e:#}", spec.name, point.label()))?;
+        p.seeds = point.seeds;
+        let start = load_start(&p).map_err(fail)?;
+        setups.push(Setup::of(point, &p, start.as_ref()));
+    }
+    let ws = dir.join(WORKSPACE);
+    let mut changed: Vec<(String, Vec<String>)> = Vec::new();
+    for setup in &setups {
+        let label = setup.point().label();
+        let Ok(old) = std::fs::read_to_string(ws.join(&label).join(VALUE)) else { continue };
+        let diffs = match serde_json::from_str::<Setup>(&old) {
+            Ok(old) => old.differences(setup),
+            Err(_) => {
+                vec!["value.json: written by another version of densest, without the full setup".into()]
+            }
+        };
+        if !diffs.is_empty() {
+            changed.push((label, diffs));
+        }
     }
     let inputs = dir.join(INPUTS);
     let copies = input_copies(&spec.base)?;
+    let mut other_inputs = Vec::new();
     for (file, text) in &copies {
         let path = inputs.join(file);
-        match std::fs::read_to_string(&path) {
-            Ok(old) if old != *text => bail!(
-                "{}: the sweep directory holds a different sweep ({} differs from {}); use another --out or remove it",
+        if std::fs::read_to_string(&path).is_ok_and(|old| old != *text) {
+            other_inputs.push(format!("{} differs from {}", path.display(), spec.base.display()));
+        }
+    }
+    for file in ["run.toml", "shape.toml", "start.json"] {
+        let path = inputs.join(file);
+        if path.exists() && !copies.iter().any(|(f, _)| *f == file) {
+            other_inputs.push(format!("{} is no input of {}", path.display(), spec.base.display()));
+        }
+    }
+    if !recompute {
+        if !changed.is_empty() {
+            let mut message = format!(
+                "{}: {} point(s) of this sweep were set up with other settings, so their results are not reused:",
                 dir.display(),
-                path.display(),
-                spec.base.display()
-            ),
-            Ok(_) => {}
-            Err(_) => write_atomic(&path, text.as_bytes())?,
+                changed.len()
+            );
+            for (label, diffs) in changed.iter().take(LISTED) {
+                let more = diffs.len().saturating_sub(LISTED);
+                let listed = diffs.iter().take(LISTED).cloned().collect::<Vec<_>>().join("; ");
+                let _ = write!(message, "\n  {label}/value.json: {listed}");
+                if more > 0 {
+                    let _ = write!(message, "; and {more} more");
+                }
+            }
+            if changed.len() > LISTED {
+                let _ = write!(message, "\n  and {} more points", changed.len() - LISTED);
+            }
+            message.push_str("\nrerun with --recompute to recompute them (their old results are deleted), or use another --out");
+            bail!(message);
+        }
+        if !other_inputs.is_empty() {
+            bail!(
+                "{}: the sweep directory holds a different sweep ({}); rerun with --recompute to replace its inputs and recompute the points they change, or use another --out",
+                dir.display(),
+                other_inputs.join("; ")
+            );
+        }
+    }
+    for file in ["run.toml", "shape.toml", "start.json"] {
+        let path = inputs.join(file);
+        if path.exists() && !copies.iter().any(|(f, _)| *f == file) {
+            std::fs::remove_file(&path).with_context(|| format!("{}: cannot remove", path.display()))?;
+        }
+    }
+    for (file, text) in &copies {
+        let path = inputs.join(file);
+        if std::fs::read_to_string(&path).ok().as_ref() != Some(text) {
+            write_atomic(&path, text.as_bytes())?;
         }
     }
     let info = SweepInfo {
@@ -226,17 +326,23 @@ fn prepare(spec: &SweepSpec, dir: &Path) -> Result<Vec<PathBuf>> {
     write_atomic(&dir.join("sweep.json"), serde_json::to_string_pretty(&info)?.as_bytes())?;
     write_atomic(&dir.join("workflow.toml"), workflow()?.as_bytes())?;
     let mut dirs = Vec::new();
-    for point in points {
-        let pdir = dir.join(WORKSPACE).join(point.label());
+    for setup in setups {
+        let label = setup.point().label();
+        let pdir = ws.join(&label);
+        if let Some((_, diffs)) = changed.iter().find(|(l, _)| *l == label) {
+            println!("{label}: set up with other settings ({}): recomputing", diffs.join("; "));
+            for file in POINT_OUTPUTS {
+                let path = pdir.join(file);
+                if path.exists() {
+                    std::fs::remove_file(&path)
+                        .with_context(|| format!("{}: cannot remove", path.display()))?;
+                }
+            }
+        }
         let value_path = pdir.join(VALUE);
-        let text = serde_json::to_string_pretty(&point)? + "\n";
-        match std::fs::read_to_string(&value_path) {
-            Ok(old) if old != text => bail!(
-                "{}: this point was set up with other values (seeds?); value files never change: use another --out or remove the directory",
-                value_path.display()
-            ),
-            Ok(_) => {}
-            Err(_) => write_atomic(&value_path, text.as_bytes())?,
+        let text = setup.to_text();
+        if std::fs::read_to_string(&value_path).ok() != Some(text.clone()) {
+            write_atomic(&value_path, text.as_bytes())?;
         }
         dirs.push(pdir);
     }
@@ -281,6 +387,55 @@ fn base_plan(inputs: &Path, sets: &[(String, f64)]) -> Result<RunPlan> {
     plan_from_text(&path, kind, &text, sets)
 }
 
+/// The plan and start of a point from the sweep directory's inputs, and
+/// the setup they make, which must be the one its value file records.
+fn point_plan(pdir: &Path, recorded: &Setup) -> Result<(RunPlan, Option<Packing>)> {
+    let root = pdir.parent().and_then(Path::parent).unwrap_or(Path::new("."));
+    let point = recorded.point();
+    let mut plan = base_plan(&root.join(INPUTS), &point.sets())?;
+    plan.basis = point.basis;
+    plan.seeds = point.seeds;
+    let start = load_start(&plan)?;
+    let diffs = recorded.differences(&Setup::of(&point, &plan, start.as_ref()));
+    if !diffs.is_empty() {
+        bail!(
+            "{}: the point was set up with other settings than {} give now ({}); set the sweep up again with `densest sweep ... --recompute`",
+            pdir.join(VALUE).display(),
+            root.join(INPUTS).display(),
+            diffs.join("; ")
+        );
+    }
+    Ok((plan, start))
+}
+
+/// A point's recorded setup (its value file).
+fn read_setup(pdir: &Path) -> Result<Setup> {
+    let value_path = pdir.join(VALUE);
+    let text = std::fs::read_to_string(&value_path)
+        .with_context(|| format!("{}: cannot read the point's value file", value_path.display()))?;
+    let setup: Setup = serde_json::from_str(&text).map_err(|e| {
+        anyhow!(
+            "{}: {e} (a point set up by another version of densest? set it up again with --recompute)",
+            value_path.display()
+        )
+    })?;
+    if setup.basis == 0 || setup.seeds == 0 {
+        bail!("{}: basis and seeds must be at least 1", value_path.display());
+    }
+    check_seeds(setup.seeds)
+        .map_err(|e| anyhow!("{}: seeds = {}: {e}", value_path.display(), setup.seeds))?;
+    Ok(setup)
+}
+
+/// The point's result if it is finished: its `result.json` records the same
+/// setup as its value file (a result of another setup does not count).
+fn finished(pdir: &Path) -> Option<PointResult> {
+    let setup = read_setup(pdir).ok()?;
+    let text = std::fs::read_to_string(pdir.join(RESULT)).ok()?;
+    let result: PointResult = serde_json::from_str(&text).ok()?;
+    result.value.differences(&setup).is_empty().then_some(result)
+}
+
 /// row's `workflow.toml`: one action running this `densest` on each point.
 fn workflow() -> Result<String> {
     let exe = std::env::current_exe().context("cannot find the path of the densest binary")?;
@@ -316,20 +471,9 @@ maximum_size = 1
 /// pictures, then result.json. `None` if interrupted (result.json is then
 /// not written, so the point stays unfinished).
 fn run_point(pdir: &Path) -> Result<Option<PointResult>> {
-    let value_path = pdir.join(VALUE);
-    let text = std::fs::read_to_string(&value_path)
-        .with_context(|| format!("{}: cannot read the point's value file", value_path.display()))?;
-    let value: PointValue =
-        serde_json::from_str(&text).map_err(|e| anyhow!("{}: {e}", value_path.display()))?;
-    if value.basis == 0 || value.seeds == 0 {
-        bail!("{}: basis and seeds must be at least 1", value_path.display());
-    }
-    let root = pdir.parent().and_then(Path::parent).unwrap_or(Path::new("."));
-    let mut plan = base_plan(&root.join(INPUTS), &value.sets())?;
-    plan.basis = value.basis;
-    plan.seeds = value.seeds;
+    let value = read_setup(pdir)?;
+    let (plan, start) = point_plan(pdir, &value)?;
     let entry = reference::lookup(&plan.shape.family, &plan.shape.params)?;
-    let start = load_start(&plan)?;
     let t0 = Instant::now();
     let bar = Bar::new(plan.seeds, "seeds");
     let results = run_asc_seeds(&plan, start.as_ref(), entry.as_ref().and_then(|e| e.value()), &bar);
@@ -339,7 +483,9 @@ fn run_point(pdir: &Path) -> Result<Option<PointResult>> {
     let mut json =
         PackingJson::new(&best.outcome.best, shape, &plan.shape.family, &plan.shape.params, Some(best.seed));
     json.interrupted = seeds::stop_requested() || best.outcome.interrupted;
-    write_packing(pdir, &json, shape, &best.outcome.best)?;
+    write_packing(pdir, &json, shape, &best.outcome.best).with_context(|| {
+        format!("{}: best φ = {:.12} (seed {}) found but not written", pdir.display(), json.phi, best.seed)
+    })?;
     if json.interrupted {
         return Ok(None);
     }
@@ -371,6 +517,9 @@ struct Points {
     done: Vec<(PathBuf, PointResult)>,
     /// Point directories without a result yet.
     pending: Vec<PathBuf>,
+    /// Finished points whose setup the sweep's inputs no longer give (the
+    /// inputs were replaced by a sweep with `--recompute`).
+    stale: Vec<PathBuf>,
 }
 
 /// Reads every point of a sweep directory.
@@ -380,19 +529,16 @@ fn read_points(dir: &Path) -> Result<Points> {
         .with_context(|| format!("{}: not a sweep directory (no {WORKSPACE}/)", dir.display()))?;
     let mut done = Vec::new();
     let mut pending = Vec::new();
+    let mut stale = Vec::new();
     for entry in entries {
         let p = entry.with_context(|| format!("{}: cannot list", ws.display()))?.path();
         if !p.join(VALUE).exists() {
             continue;
         }
-        let rp = p.join(RESULT);
-        if rp.exists() {
-            let text =
-                std::fs::read_to_string(&rp).with_context(|| format!("{}: cannot read", rp.display()))?;
-            let r: PointResult = serde_json::from_str(&text).map_err(|e| anyhow!("{}: {e}", rp.display()))?;
-            done.push((p, r));
-        } else {
-            pending.push(p);
+        match finished(&p) {
+            Some(r) if point_plan(&p, &r.value).is_ok() => done.push((p, r)),
+            Some(_) => stale.push(p),
+            None => pending.push(p),
         }
     }
     // Numeric order: parameters in name order, then basis.
@@ -408,7 +554,8 @@ fn read_points(dir: &Path) -> Result<Points> {
             .unwrap_or(std::cmp::Ordering::Equal)
     });
     pending.sort();
-    Ok(Points { done, pending })
+    stale.sort();
+    Ok(Points { done, pending, stale })
 }
 
 /// Writes sweep.csv, the plot and the contact sheet from the finished points.
@@ -419,7 +566,7 @@ fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
             .with_context(|| format!("{}: not a sweep directory", info_path.display()))?,
     )
     .map_err(|e| anyhow!("{}: {e}", info_path.display()))?;
-    let Points { done, pending } = read_points(dir)?;
+    let Points { done, pending, stale } = read_points(dir)?;
     let keys = &info.params;
     let mut csv = String::new();
     for k in keys {
@@ -518,6 +665,9 @@ fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
     );
     for p in &pending {
         println!("  not finished: {}", p.display());
+    }
+    for p in &stale {
+        println!("  set up with other inputs than the sweep's, not collected: {}", p.display());
     }
     Ok(ExitCode::SUCCESS)
 }

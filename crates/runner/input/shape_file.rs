@@ -141,9 +141,11 @@ pub fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].bytes().filter(|b| *b == b'\n').count() + 1
 }
 
-/// Parses `key=value` overrides.
+/// Parses `key=value` overrides; a key given twice, or both `k` and
+/// `k_prime` (one curvature under two names), is refused.
 pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, f64)>> {
-    sets.iter()
+    let parsed: Vec<(String, f64)> = sets
+        .iter()
         .map(|s| {
             let (k, v) = s.split_once('=').ok_or_else(|| anyhow!("--set {s}: expected key=value"))?;
             let value: f64 = v.trim().parse().map_err(|_| anyhow!("--set {s}: {v:?} is not a number"))?;
@@ -152,7 +154,17 @@ pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, f64)>> {
             }
             Ok((k.trim().to_string(), value))
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    for (i, (key, _)) in parsed.iter().enumerate() {
+        if parsed[..i].iter().any(|(k, _)| k == key) {
+            bail!("--set {key}: given twice");
+        }
+    }
+    let has = |key: &str| parsed.iter().any(|(k, _)| k == key);
+    if has("k") && has("k_prime") {
+        bail!("--set k and --set k_prime: give either, not both (they set the same curvature)");
+    }
+    Ok(parsed)
 }
 
 /// Reads and builds a shape file, applying `--set` overrides.
@@ -199,7 +211,11 @@ pub fn shape_from_file(
         }
     }
     let at = |span: std::ops::Range<usize>| {
-        if span.end == 0 { "(from --set)".to_string() } else { format!("line {}", line_of(text, span.start)) }
+        if span.end == 0 {
+            "(from `set` or --set)".to_string()
+        } else {
+            format!("line {}", line_of(text, span.start))
+        }
     };
     let family = file.family.get_ref().clone();
     let family_line = at(file.family.span());

@@ -13,6 +13,10 @@
 //! [param]
 //! w = [0.1, 0.2, 0.3]                  # a list, one number, or "A:B:N"
 //! ```
+//!
+//! Limits: at most [`MAX_POINTS`] points, [`MAX_SEEDS`] seeds per point
+//! and [`MAX_BASIS`] particles per cell; `k` and `k_prime` (two names of
+//! one curvature) are not swept together.
 
 use crate::input::numbers::{Range, is_range, parse_list};
 use crate::input::shape_file::line_of;
@@ -26,7 +30,17 @@ use toml::Spanned;
 const SWEEPABLE: [&str; 4] = ["w", "k", "k_prime", "sides"];
 
 /// Most points one sweep may hold (a typo guard for ranges).
-const MAX_POINTS: usize = 10_000;
+pub const MAX_POINTS: usize = 10_000;
+
+/// Most seeds per point.
+pub const MAX_SEEDS: u64 = 10_000;
+
+/// Largest basis size a sweep may give.
+pub const MAX_BASIS: usize = 10_000;
+
+/// Parameters that name the same property in two ways, so a sweep may
+/// vary only one of each pair (as a shape file may give only one).
+const EXCLUSIVE: [(&str, &str); 1] = [("k", "k_prime")];
 
 /// A resolved sweep: the base file and the values it covers.
 #[derive(Debug, Clone)]
@@ -147,12 +161,16 @@ pub fn parse_sweep(path: &Path, text: &str) -> Result<SweepSpec> {
         }
     };
     let seeds = match &file.seeds {
-        Some(s) if *s.get_ref() == 0 => bail!("{}: seeds = 0: must be at least 1", at(s.span())),
-        s => s.as_ref().map(|s| *s.get_ref()),
+        Some(s) => {
+            let n = *s.get_ref();
+            check_seeds(n).map_err(|e| anyhow!("{}: seeds = {n}: {e}", at(s.span())))?;
+            Some(n)
+        }
+        None => None,
     };
     let title = file.title.clone().unwrap_or_else(|| stem(path));
     let spec = SweepSpec { name: name.clone(), title, base, params, basis, seeds };
-    check_size(&spec).map_err(|e| anyhow!("{name}: {e}"))?;
+    spec.check().map_err(|e| anyhow!("{name}: {e}"))?;
     Ok(spec)
 }
 
@@ -186,8 +204,8 @@ pub fn from_command_line(
         parsed.push((key.clone(), check_values(&key, list).map_err(|e| anyhow!("--param {p:?}: {e}"))?));
     }
     check_basis(basis).map_err(|e| anyhow!("--basis: {e}"))?;
-    if seeds == Some(0) {
-        bail!("--seeds 0: must be at least 1");
+    if let Some(n) = seeds {
+        check_seeds(n).map_err(|e| anyhow!("--seeds {n}: {e}"))?;
     }
     let spec = SweepSpec {
         name: base.display().to_string(),
@@ -197,11 +215,35 @@ pub fn from_command_line(
         basis: basis.to_vec(),
         seeds,
     };
-    check_size(&spec)?;
+    spec.check()?;
     Ok(spec)
 }
 
 impl SweepSpec {
+    /// Refuses a sweep of more than [`MAX_POINTS`] points, or one varying
+    /// two parameters that name the same property (`k` and `k_prime`).
+    pub fn check(&self) -> Result<()> {
+        let n = self
+            .params
+            .iter()
+            .map(|(_, v)| v.len())
+            .chain([self.basis.len().max(1)])
+            .try_fold(1usize, |n, k| n.checked_mul(k))
+            .unwrap_or(usize::MAX);
+        if n > MAX_POINTS {
+            bail!("the sweep has {n} points, more than {MAX_POINTS}");
+        }
+        let has = |key: &str| self.params.iter().any(|(k, _)| k == key);
+        for (a, b) in EXCLUSIVE {
+            if has(a) && has(b) {
+                bail!(
+                    "[param] gives both `{a}` and `{b}`: sweep either, not both (they set the same curvature)"
+                );
+            }
+        }
+        Ok(())
+    }
+
     /// Every point: the product of all parameter values and basis sizes,
     /// with `default_basis`/`default_seeds` where the sweep gives none.
     pub fn points(&self, default_basis: usize, default_seeds: u64) -> Vec<PointValue> {
@@ -254,10 +296,13 @@ fn check_values(key: &str, values: Vec<f64>) -> Result<Vec<f64>> {
     Ok(values)
 }
 
-/// Refuses a basis list with a zero or a repeated size.
+/// Refuses a basis list with a zero, a repeated size or one above [`MAX_BASIS`].
 pub fn check_basis(basis: &[usize]) -> Result<()> {
     if basis.contains(&0) {
         bail!("basis 0: every basis size must be at least 1");
+    }
+    if let Some(b) = basis.iter().find(|&&b| b > MAX_BASIS) {
+        bail!("basis {b}: at most {MAX_BASIS} particles per cell");
     }
     for (i, b) in basis.iter().enumerate() {
         if basis[..i].contains(b) {
@@ -267,10 +312,13 @@ pub fn check_basis(basis: &[usize]) -> Result<()> {
     Ok(())
 }
 
-fn check_size(spec: &SweepSpec) -> Result<()> {
-    let n = spec.params.iter().map(|(_, v)| v.len()).product::<usize>() * spec.basis.len().max(1);
-    if n > MAX_POINTS {
-        bail!("the sweep has {n} points, more than {MAX_POINTS}");
+/// Refuses a seed count of 0 or above [`MAX_SEEDS`].
+pub fn check_seeds(seeds: u64) -> Result<()> {
+    if seeds == 0 {
+        bail!("must be at least 1");
+    }
+    if seeds > MAX_SEEDS {
+        bail!("at most {MAX_SEEDS} seeds per point");
     }
     Ok(())
 }
