@@ -1,7 +1,7 @@
 //! Every file in `tests/inputs/bad/` must be refused with a non-zero exit,
-//! no panic, and one message naming the file and the problem. Shape, run and
-//! sweep files state the message they must produce on their first line
-//! (`# expect: ...`).
+//! no panic, and one message naming the file and the problem. Shape, run,
+//! sweep and billiards files state the message they must produce on their
+//! first line (`# expect: ...`).
 
 use crate::util::{densest, root};
 
@@ -26,6 +26,8 @@ fn bad_files_give_named_errors() {
                 (vec!["run", &rel, "--seeds", "1", "--out", "target/bad-run-out"], want)
             } else if name.ends_with(".sweep.toml") {
                 (vec!["sweep", &rel, "--out", "target/bad-sweep-out"], want)
+            } else if name.ends_with(".billiards.toml") {
+                (vec!["billiards", &rel], want)
             } else {
                 (vec!["shape", &rel], want)
             }

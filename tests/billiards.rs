@@ -92,6 +92,27 @@ fn bad_input_is_a_clear_error() {
         (vec!["billiards", "--container", "torus", "--n", "5", "--hex", "3x"], "--hex"),
         (vec!["billiards", "--container", "torus", "--n", "10", "--hex", "2x2"], "does not match"),
         (vec!["billiards", "no-such-file.toml"], "no-such-file.toml"),
+        (vec!["billiards", "--container", "torus", "--n", "10", "--max-collisions", "0"], "--max-collisions"),
+        (vec!["billiards", "--container", "torus", "--n", "10", "--seeds", "1000000"], "--seeds"),
+        (
+            vec![
+                "billiards",
+                "--container",
+                "torus",
+                "--n",
+                "10",
+                "--seed",
+                "18446744073709551615",
+                "--seeds",
+                "2",
+            ],
+            "--seed",
+        ),
+        // An output that cannot be written is refused before a long run.
+        (
+            vec!["billiards", "--container", "torus", "--n", "2000000", "--out", "Cargo.toml"],
+            "not a directory",
+        ),
     ] {
         let out = densest(&args);
         let err = String::from_utf8_lossy(&out.stderr);

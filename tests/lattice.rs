@@ -126,3 +126,44 @@ fn sweep_writes_csv_singular_points_and_svg() {
     assert!(dir.join("singular.csv").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Aspect ratios far from 1 once never returned (the search visits every
+/// lattice vector within a few body lengths); they are refused at once.
+#[test]
+fn aspect_ratios_outside_the_supported_range_are_refused_at_once() {
+    let t0 = std::time::Instant::now();
+    for (flag, value) in [
+        ("--aspect", "1e-300"),
+        ("--aspect", "1e-6"),
+        ("--aspect", "1e4"),
+        ("--aspect-range", "1e-6:1:10"),
+        ("--aspect-range", "1:1e9:10"),
+    ] {
+        for (shape, lattice) in [("ellipse", "square"), ("spheroid", "fcc")] {
+            let e = error(&["lattice", "--shape", shape, "--lattice", lattice, flag, value]);
+            assert!(e.contains("outside the supported range 1e-3 to 1e3"), "{flag} {value}: {e}");
+        }
+    }
+    assert!(t0.elapsed() < std::time::Duration::from_secs(10), "{:?}", t0.elapsed());
+    let v = json(&["lattice", "--shape", "rectangle", "--lattice", "square", "--aspect", "1e-3", "--json"]);
+    assert!(v["phi"].as_f64().unwrap() > 0.0, "{v}");
+}
+
+#[test]
+fn an_occupied_sweep_directory_is_refused_before_the_sweep() {
+    let file = std::env::temp_dir().join(format!("densest-lattice-occupied-{}", std::process::id()));
+    std::fs::write(&file, "").unwrap();
+    let e = error(&[
+        "lattice",
+        "--shape",
+        "ellipse",
+        "--lattice",
+        "square",
+        "--aspect-range",
+        "1:12:100000",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(e.contains("exists and is not a directory"), "{e}");
+    std::fs::remove_file(&file).ok();
+}

@@ -9,7 +9,7 @@
 //! reported and written, marked as interrupted.
 
 use crate::input::billiards_file::{Options, Plan, plan};
-use crate::output::write_atomic;
+use crate::output::{prepare_dir, write_atomic};
 use crate::render::{self, disks};
 use crate::seeds::{self, Bar, run_items};
 use anyhow::{Context, Result, bail};
@@ -20,7 +20,7 @@ use densest_billiards::{
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -260,6 +260,16 @@ fn to_out(r: &SeedResult, plan: &Plan) -> PackingOut {
 /// Runs the subcommand.
 pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
     let plan = plan(args.file.as_deref(), &args.options, args.no_polish)?;
+    // Outputs that cannot be written are refused before the seeds run.
+    if let Some(dir) = &args.out {
+        prepare_dir(dir)?;
+    }
+    if let Some(path) = &args.svg {
+        prepare_dir(path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new(".")))?;
+        if path.is_dir() {
+            bail!("--svg {}: is a directory", path.display());
+        }
+    }
     seeds::install_stop_handler();
     let t0 = Instant::now();
     let seed_list: Vec<u64> = (0..plan.seeds).map(|k| plan.first_seed + k).collect();
@@ -313,19 +323,6 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
         interrupted,
     };
     let json = serde_json::to_string_pretty(&out)?;
-    if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_atomic(&dir.join("best.json"), json.as_bytes())?;
-        let picture = disks::svg(&best.packing);
-        write_atomic(&dir.join("best.svg"), picture.as_bytes())?;
-        write_atomic(&dir.join("best.png"), &render::png(&picture)?)?;
-        let grains = disks::grains_svg(&best.packing, plan.params.rate);
-        write_atomic(&dir.join("best_grains.svg"), grains.as_bytes())?;
-        write_atomic(&dir.join("best_grains.png"), &render::png(&grains)?)?;
-    }
-    if let Some(path) = &args.svg {
-        write_atomic(path, disks::svg(&best.packing).as_bytes())?;
-    }
     if args.json {
         println!("{json}");
     } else {
@@ -361,5 +358,24 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
             println!("interrupted: the packings are the seeds' states at the stop");
         }
     }
+    // Written after the table is printed, so a failed write loses no result.
+    write_outputs(&args, &json, &best.packing, plan.params.rate)?;
     Ok(if interrupted { seeds::stopped_exit_code() } else { ExitCode::SUCCESS })
+}
+
+/// Writes the files `--out` and `--svg` ask for.
+fn write_outputs(args: &BilliardsArgs, json: &str, best: &Packing, rate: f64) -> Result<()> {
+    if let Some(dir) = &args.out {
+        write_atomic(&dir.join("best.json"), json.as_bytes())?;
+        let picture = disks::svg(best);
+        write_atomic(&dir.join("best.svg"), picture.as_bytes())?;
+        write_atomic(&dir.join("best.png"), &render::png(&picture)?)?;
+        let grains = disks::grains_svg(best, rate);
+        write_atomic(&dir.join("best_grains.svg"), grains.as_bytes())?;
+        write_atomic(&dir.join("best_grains.png"), &render::png(&grains)?)?;
+    }
+    if let Some(path) = &args.svg {
+        write_atomic(path, disks::svg(best).as_bytes())?;
+    }
+    Ok(())
 }

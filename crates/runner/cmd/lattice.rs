@@ -5,10 +5,16 @@
 //! a sweep (`--aspect-range A:B:N`) computes the points in parallel and writes
 //! `lattice.csv`, `singular.csv` and a plot `lattice.svg` (φ(X) above, the
 //! orientation below, local maxima and minima marked) into `--out DIR`.
+//!
+//! Aspect ratios are taken from [`MIN_ASPECT`] to [`MAX_ASPECT`] (a shape
+//! file's circumradius over inradius at most [`MAX_ASPECT`]), and a sweep
+//! holds at most [`MAX_SWEEP_POINTS`] points: the search visits every
+//! lattice vector within a few body lengths, whose number grows with the
+//! aspect ratio (at 1e-3 or 1e3 a point takes up to a few seconds).
 
 use crate::input::numbers::{Range, parse_positive};
 use crate::input::shape_file::{load_shape, parse_sets};
-use crate::output::write_atomic;
+use crate::output::{prepare_dir, write_atomic};
 use crate::render::lattice_plot::{CurvePoint, Extremum, LatticePlot, lattice_plot};
 use crate::seeds::{self, Bar, run_items};
 use anyhow::{Context, Result, anyhow, bail};
@@ -22,6 +28,25 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+
+/// Smallest aspect ratio accepted.
+pub const MIN_ASPECT: f64 = 1e-3;
+
+/// Largest aspect ratio accepted.
+pub const MAX_ASPECT: f64 = 1e3;
+
+/// Most points of one sweep.
+pub const MAX_SWEEP_POINTS: usize = 10_000_000;
+
+/// Refuses an aspect ratio outside [`MIN_ASPECT`], [`MAX_ASPECT`].
+fn check_aspect(x: f64, what: &str) -> Result<()> {
+    if !(MIN_ASPECT..=MAX_ASPECT).contains(&x) {
+        bail!(
+            "{what}: aspect ratio {x:e} is outside the supported range {MIN_ASPECT:e} to {MAX_ASPECT:e} (the search time grows with the aspect ratio)"
+        );
+    }
+    Ok(())
+}
 
 /// Arguments of `densest lattice`.
 #[derive(Args, Debug)]
@@ -148,10 +173,12 @@ enum AnyLattice {
 /// Parses `A:B:N` into the sweep's aspect ratios.
 fn parse_range(text: &str, spacing: Spacing) -> Result<Vec<f64>> {
     let range =
-        Range::parse(text, 10_000_000, "1/100:100:2000").map_err(|e| anyhow!("--aspect-range: {e}"))?;
+        Range::parse(text, MAX_SWEEP_POINTS, "1/100:100:2000").map_err(|e| anyhow!("--aspect-range: {e}"))?;
     if range.start <= 0.0 {
         bail!("--aspect-range {text:?}: the aspect ratios must be positive");
     }
+    check_aspect(range.start, &format!("--aspect-range {text:?}"))?;
+    check_aspect(range.end, &format!("--aspect-range {text:?}"))?;
     Ok(match spacing {
         Spacing::Linear => range.linear(),
         Spacing::Log => range.log(),
@@ -203,6 +230,13 @@ pub fn run(args: LatticeArgs) -> Result<ExitCode> {
             let sets = parse_sets(&args.sets)?;
             let loaded = load_shape(path, &sets)?;
             let body = ShapeBody::new(&loaded.shape).with_context(|| format!("{}", path.display()))?;
+            let spread = body.circumradius() / body.inradius();
+            if !spread.is_finite() || spread > MAX_ASPECT {
+                bail!(
+                    "{}: circumradius / inradius = {spread:.3e} is above {MAX_ASPECT:e}, the largest aspect the search supports",
+                    path.display()
+                );
+            }
             Body::File { name: path.display().to_string(), body }
         }
     };
@@ -236,7 +270,11 @@ pub fn run(args: LatticeArgs) -> Result<ExitCode> {
         return sweep(&args, &body, kind, &lattice, &xs, spacing, start);
     }
     let x = match (&args.aspect, body.has_aspect()) {
-        (Some(a), true) => parse_positive(a, "--aspect")?,
+        (Some(a), true) => {
+            let x = parse_positive(a, "--aspect")?;
+            check_aspect(x, "--aspect")?;
+            x
+        }
         (None, true) => bail!("{} needs --aspect X or --aspect-range A:B:N", body.name()),
         (Some(_), false) => bail!(
             "--aspect applies to ellipse, rectangle and spheroid; a shape file fixes its own shape (use --set to change its parameter)"
@@ -301,15 +339,16 @@ fn sweep(
     spacing: Spacing,
     start: Instant,
 ) -> Result<ExitCode> {
+    prepare_dir(&args.out)?;
     seeds::install_stop_handler();
     let bar = Bar::new(xs.len() as u64, "aspect ratios");
     let computed = run_items(xs, &bar, |&x| compute(body, lattice, x));
     bar.finish();
     let points: Vec<Point> = computed.into_iter().flatten().collect::<Result<_>>()?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let csv_path = args.out.join("lattice.csv");
-    write_atomic(&csv_path, points_csv(body.dim(), &points).as_bytes())?;
+    let csv = points_csv(body.dim(), &points);
     if seeds::stop_requested() {
+        write_atomic(&csv_path, csv.as_bytes())?;
         println!(
             "interrupted: wrote the {} of {} aspect ratios computed before the stop to {}",
             points.len(),
@@ -335,6 +374,7 @@ fn sweep(
     });
     bar.finish();
     if seeds::stop_requested() {
+        write_atomic(&csv_path, csv.as_bytes())?;
         println!("interrupted while refining the extrema: wrote {} only", csv_path.display());
         return Ok(seeds::stopped_exit_code());
     }
@@ -353,10 +393,8 @@ fn sweep(
         csv_row(&mut sing, &s.point);
     }
     let sing_path = args.out.join("singular.csv");
-    write_atomic(&sing_path, sing.as_bytes())?;
     let svg = lattice_plot(&plot_of(body, kind, &points, &singular, spacing == Spacing::Log));
     let svg_path = args.out.join("lattice.svg");
-    write_atomic(&svg_path, svg.as_bytes())?;
     let elapsed = start.elapsed().as_secs_f64();
     if args.json {
         let v = json!({
@@ -380,6 +418,12 @@ fn sweep(
             singular.iter().filter(|s| s.kind == "max").count(),
             singular.iter().filter(|s| s.kind == "min").count()
         );
+    }
+    // Written after the summary is printed, so a failed write loses no result.
+    write_atomic(&csv_path, csv.as_bytes())?;
+    write_atomic(&sing_path, sing.as_bytes())?;
+    write_atomic(&svg_path, svg.as_bytes())?;
+    if !args.json {
         println!("  wrote {}, {}, {}", csv_path.display(), sing_path.display(), svg_path.display());
     }
     Ok(ExitCode::SUCCESS)

@@ -3,9 +3,9 @@
 //! a run (flags given on the command line win over the file).
 
 use crate::input::read_text;
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
-use densest_billiards::{Container, Params, Start, start};
+use densest_billiards::{BilliardsError, Container, Params, Start, start};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -69,12 +69,15 @@ pub struct Options {
 
 /// Reads a billiards run file.
 pub fn load(path: &Path) -> Result<Options> {
-    let text = read_text(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = read_text(path).with_context(|| format!("{}: cannot read", path.display()))?;
     if let Some(kind) = crate::input::explicit_kind(path, &text)? {
         crate::input::expect_kind(path, kind, &[crate::input::Kind::Billiards])?;
     }
-    toml::from_str(&text).with_context(|| format!("parsing run file {}", path.display()))
+    toml::from_str(&text).map_err(|e| anyhow!("{}: {}", path.display(), e.to_string().trim_end()))
 }
+
+/// Most seeds of one run.
+pub const MAX_SEEDS: u64 = 100_000;
 
 /// Everything a run needs, resolved from the file and the flags.
 pub struct Plan {
@@ -86,6 +89,21 @@ pub struct Plan {
     pub first_seed: u64,
     /// Best known density, if the file gives one.
     pub reference: Option<f64>,
+}
+
+/// Names an option in messages: the file's key when the file gave it,
+/// else the flag (`--max-collisions`).
+struct Namer {
+    file: Option<String>,
+}
+
+impl Namer {
+    fn name(&self, key: &str, from_flag: bool) -> String {
+        match (&self.file, from_flag) {
+            (Some(file), false) => format!("{file}: {key}"),
+            _ => format!("--{}", key.replace('_', "-")),
+        }
+    }
 }
 
 fn parse_container(name: &str, aspect: Option<f64>) -> Result<Container> {
@@ -100,57 +118,82 @@ fn parse_container(name: &str, aspect: Option<f64>) -> Result<Container> {
         other => bail!("unknown container {other:?}: use torus, strip, hexagon, square, circle or triangle"),
     };
     if aspect.is_some() && !matches!(c, Container::Torus { .. } | Container::Strip { .. }) {
-        bail!("--aspect applies to the torus and the strip only, not the {name}");
+        bail!("applies to the torus and the strip only, not the {name}");
     }
     Ok(c)
 }
 
 /// The plan from a run file (if any) and the flags `args`, which win over it;
-/// `no_polish` is the `--no-polish` flag.
+/// `no_polish` is the `--no-polish` flag. Every error names the file and
+/// key, or the flag, that gave the refused value.
 pub fn plan(file: Option<&Path>, args: &Options, no_polish: bool) -> Result<Plan> {
+    let namer = Namer { file: file.map(|p| p.display().to_string()) };
+    let name = |key: &str, from_flag: bool| namer.name(key, from_flag);
     let file = match file {
         Some(p) => load(p)?,
         None => Options::default(),
     };
-    let name = args.container.clone().or(file.container).context("give --container (or a run file)")?;
-    let container = parse_container(&name, args.aspect.or(file.aspect))?;
+    let container_name = match (&args.container, &file.container) {
+        (Some(c), _) => c.clone(),
+        (None, Some(c)) => c.clone(),
+        (None, None) => match &namer.file {
+            Some(f) => bail!("{f}: no `container`: give it in the file or with --container"),
+            None => bail!("give --container (or a run file)"),
+        },
+    };
+    let container = parse_container(&container_name, args.aspect.or(file.aspect)).map_err(|e| {
+        let aspect_given = args.aspect.is_some() || file.aspect.is_some();
+        let key = if e.to_string().starts_with("unknown") || !aspect_given { "container" } else { "aspect" };
+        let from_flag = if key == "container" { args.container.is_some() } else { args.aspect.is_some() };
+        anyhow!("{}: {e}", name(key, from_flag))
+    })?;
     let hex = args.hex.clone().or(file.hex);
+    let hex_name = name("hex", args.hex.is_some());
     let mut n = args.n.or(file.n);
     let start = match &hex {
         None => Start::Random,
         Some(spec) => {
             let positions = if container == Container::Hexagon {
-                let k: usize = spec.trim().parse().with_context(|| format!("--hex {spec:?}: want K"))?;
+                let k: usize = spec.trim().parse().with_context(|| format!("{hex_name} {spec:?}: want K"))?;
                 if k == 0 || k > 2000 {
-                    bail!("--hex K must be between 1 and 2000, got {k}");
+                    bail!("{hex_name}: K must be between 1 and 2000, got {k}");
                 }
                 start::hexagon_lattice(k)
             } else {
                 let (r, c) = spec
                     .split_once(['x', 'X'])
-                    .with_context(|| format!("--hex {spec:?}: want ROWSxPER_ROW"))?;
+                    .with_context(|| format!("{hex_name} {spec:?}: want ROWSxPER_ROW"))?;
                 let rows: usize =
-                    r.trim().parse().with_context(|| format!("--hex {spec:?}: bad row count"))?;
+                    r.trim().parse().with_context(|| format!("{hex_name} {spec:?}: bad row count"))?;
                 let per: usize =
-                    c.trim().parse().with_context(|| format!("--hex {spec:?}: bad per-row count"))?;
+                    c.trim().parse().with_context(|| format!("{hex_name} {spec:?}: bad per-row count"))?;
                 if rows == 0 || per == 0 || rows.saturating_mul(per) > 10_000_000 {
-                    bail!("--hex {spec:?}: rows and per-row counts must be positive (and at most 1e7 disks)");
+                    bail!(
+                        "{hex_name} {spec:?}: rows and per-row counts must be positive (and at most 1e7 disks)"
+                    );
                 }
                 if matches!(container, Container::Circle | Container::Triangle) {
-                    bail!("--hex ROWSxPER_ROW is for the torus, strip and square");
+                    bail!("{hex_name}: ROWSxPER_ROW is for the torus, strip and square");
                 }
                 start::hex_rows(&container, rows, per)
             };
             match n {
-                Some(k) if k != positions.len() => {
-                    bail!("--n {k} does not match the hexagonal start's {} disks", positions.len())
-                }
+                Some(k) if k != positions.len() => bail!(
+                    "{}: {k} does not match the hexagonal start's {} disks",
+                    name("n", args.n.is_some()),
+                    positions.len()
+                ),
                 _ => n = Some(positions.len()),
             }
             Start::Positions { positions, shrink: args.shrink.or(file.shrink).unwrap_or(0.999) }
         }
     };
-    let n = n.context("give --n (or a run file)")?;
+    let Some(n) = n else {
+        match &namer.file {
+            Some(f) => bail!("{f}: no `n`: give the number of disks in the file or with --n"),
+            None => bail!("give --n (or a run file)"),
+        }
+    };
     let mut params = Params::new(container, n);
     params.start = start;
     if let Some(r) = args.rate.or(file.rate) {
@@ -169,14 +212,30 @@ pub fn plan(file: Option<&Path>, args: &Options, no_polish: bool) -> Result<Plan
         params.enlarge = l;
     }
     params.polish = !no_polish && file.polish.unwrap_or(true);
-    let seeds = args.seeds.or(file.seeds).unwrap_or(1);
-    if seeds == 0 || seeds > 100_000 {
-        bail!("--seeds must be between 1 and 100000, got {seeds}");
+    if let Err(e) = params.validate() {
+        let BilliardsError::InvalidParameter { name: key, reason } = &e else { return Err(e.into()) };
+        let from_flag = match *key {
+            "aspect" => args.aspect.is_some(),
+            "n" => args.n.is_some() || args.hex.is_some(),
+            "rate" => args.rate.is_some(),
+            "stop" => args.stop.is_some(),
+            "max_collisions" => args.max_collisions.is_some(),
+            "enlarge" => args.enlarge.is_some(),
+            "shrink" => args.shrink.is_some(),
+            _ => true,
+        };
+        bail!("{}: {reason}", name(key, from_flag));
     }
-    Ok(Plan {
-        params,
-        seeds,
-        first_seed: args.seed.or(file.seed).unwrap_or(0),
-        reference: file.reference_phi,
-    })
+    let seeds = args.seeds.or(file.seeds).unwrap_or(1);
+    if seeds == 0 || seeds > MAX_SEEDS {
+        bail!("{}: must be between 1 and {MAX_SEEDS}, got {seeds}", name("seeds", args.seeds.is_some()));
+    }
+    let first_seed = args.seed.or(file.seed).unwrap_or(0);
+    if first_seed.checked_add(seeds).is_none() {
+        bail!(
+            "{}: {first_seed} leaves no room for {seeds} seeds below 2^64",
+            name("seed", args.seed.is_some())
+        );
+    }
+    Ok(Plan { params, seeds, first_seed, reference: file.reference_phi })
 }
