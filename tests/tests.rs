@@ -2,6 +2,7 @@
 
 mod bad_inputs;
 mod billiards;
+mod fuzz_cli;
 mod gsd;
 mod lattice;
 mod run;

@@ -11,6 +11,8 @@
 //! compiled into the binary (paths under [`crate::data::BUILTIN_ROOT`]).
 
 pub mod billiards_file;
+#[cfg(test)]
+mod fuzz;
 pub mod numbers;
 pub mod packing_file;
 pub mod run_file;
