@@ -28,7 +28,9 @@ mod setup;
 
 use crate::input::packing_file::PackingJson;
 use crate::input::run_file::{RunPlan, load_run, load_start, plan_from_text};
-use crate::input::sweep_file::{SweepSpec, check_basis, check_seeds, from_command_line, parse_sweep};
+use crate::input::sweep_file::{
+    SweepSpec, check_basis, check_seed_particles, check_seeds, from_command_line, parse_sweep,
+};
 use crate::input::{Kind, read_toml};
 use crate::output::{DirLock, LockMode, lock_dir, prepare_dir, write_atomic, write_packing};
 use crate::reference;
@@ -241,6 +243,7 @@ fn prepare(spec: &SweepSpec, dir: &Path, recompute: bool) -> Result<Vec<PathBuf>
     for point in &points {
         let fail = |e: anyhow::Error| anyhow!("{}: point {}: {e:#}", spec.name, point.label());
         check_seeds(point.seeds).map_err(|e| fail(anyhow!("seeds = {}: {e}", point.seeds)))?;
+        check_seed_particles(point.basis, point.seeds).map_err(fail)?;
         let mut p = plan_of(&point.sets()).map_err(fail)?;
         p.basis = point.basis;
         p.seeds = point.seeds;

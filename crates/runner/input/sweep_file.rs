@@ -14,9 +14,10 @@
 //! w = [0.1, 0.2, 0.3]                  # a list, one number, or "A:B:N"
 //! ```
 //!
-//! Limits: at most [`MAX_POINTS`] points, [`MAX_SEEDS`] seeds per point
-//! and [`MAX_BASIS`] particles per cell; `k` and `k_prime` (two names of
-//! one curvature) are not swept together.
+//! Limits: at most [`MAX_POINTS`] points, [`MAX_SEEDS`] seeds per point,
+//! [`MAX_BASIS`] particles per cell and [`MAX_SEED_PARTICLES`] particles
+//! over a point's seeds; `k` and `k_prime` (two names of one curvature)
+//! are not swept together.
 
 use crate::input::numbers::{Range, is_range, parse_list};
 use crate::input::shape_file::line_of;
@@ -37,6 +38,10 @@ pub const MAX_SEEDS: u64 = 10_000;
 
 /// Largest basis size a sweep may give.
 pub const MAX_BASIS: usize = 10_000;
+
+/// Most particles a point's seeds hold at once (seeds × basis): every seed
+/// keeps its own packing in memory while the seeds take turns.
+pub const MAX_SEED_PARTICLES: u64 = 1_000_000;
 
 /// Parameters that name the same property in two ways, so a sweep may
 /// vary only one of each pair (as a shape file may give only one).
@@ -308,6 +313,18 @@ pub fn check_basis(basis: &[usize]) -> Result<()> {
         if basis[..i].contains(b) {
             bail!("basis {b} is listed twice");
         }
+    }
+    Ok(())
+}
+
+/// Refuses a point whose seeds would hold more than [`MAX_SEED_PARTICLES`]
+/// particles at once.
+pub fn check_seed_particles(basis: usize, seeds: u64) -> Result<()> {
+    let particles = (basis as u64).saturating_mul(seeds);
+    if particles > MAX_SEED_PARTICLES {
+        bail!(
+            "{seeds} seeds of {basis} particles hold {particles} particles at once, more than {MAX_SEED_PARTICLES}"
+        );
     }
     Ok(())
 }
