@@ -171,3 +171,113 @@ fn ctrl_c_stops_and_still_writes_the_best_packing() {
     let out = densest(&["verify", "target/test-out/interrupt/best.json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
 }
+
+/// `densest run ... --json` from the workspace root, parsed.
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["run"];
+    all.extend_from_slice(args);
+    all.push("--json");
+    let out = densest(&all);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The best φ at each basis size of a `run --json` output, by size.
+fn phi_by_size(v: &serde_json::Value) -> Vec<(u64, f64)> {
+    v["sizes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| (s["basis"].as_u64().unwrap(), s["phi"].as_f64().unwrap()))
+        .collect()
+}
+
+#[test]
+fn basis_four_alone_also_runs_its_divisors_and_is_never_below_them() {
+    // Fat cross w = 0.55: its lattice (29/31) is its densest packing; a
+    // 4-particle search from random starts alone ended at 0.9107780.
+    let v = run_json(&[
+        "shapes/fat_cross.toml",
+        "--set",
+        "w=0.55",
+        "--basis",
+        "4",
+        "--seeds",
+        "1",
+        "--out",
+        "target/test-out/fat-cross-N4",
+    ]);
+    let sizes = phi_by_size(&v);
+    assert_eq!(sizes.iter().map(|s| s.0).collect::<Vec<_>>(), [1, 2, 4], "{v}");
+    let (_, at4) = sizes[2];
+    assert!(sizes.iter().all(|&(_, phi)| at4 >= phi), "{sizes:?}");
+    assert!(at4 > 29.0 / 31.0 - 1e-9, "{sizes:?}");
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.iter().map(|r| r["basis"].as_u64().unwrap()).collect::<Vec<_>>(), [1, 2, 4]);
+    // The best is the lattice, reported at the smallest size that holds it;
+    // found again with N = 4, it is a 1-particle packing.
+    assert_eq!(v["best"]["basis"], 1, "{}", v["best"]);
+    let at4 = &v["sizes"].as_array().unwrap()[2];
+    assert_eq!(at4["primitive_basis"], 1, "{at4}");
+    // Curved triangle k = 0.1: a 4-particle search alone ended below the
+    // double lattice (0.9672248 against 0.9675828).
+    let v = run_json(&[
+        "tests/inputs/curved_triangle_short.toml",
+        "--set",
+        "k=0.1",
+        "--basis",
+        "4",
+        "--seeds",
+        "1",
+        "--out",
+        "target/test-out/curved-triangle-N4",
+    ]);
+    let sizes = phi_by_size(&v);
+    assert_eq!(sizes.iter().map(|s| s.0).collect::<Vec<_>>(), [1, 2, 4], "{v}");
+    assert!(sizes[2].1 >= sizes[0].1 && sizes[2].1 >= sizes[1].1, "{sizes:?}");
+}
+
+#[test]
+fn a_search_over_sizes_is_identical_whatever_the_thread_count() {
+    let run = |threads: &str| {
+        let dir = format!("target/test-out/sizes-T{threads}");
+        let out = Command::new(env!("CARGO_BIN_EXE_densest"))
+            .args(["run", "tests/inputs/octagon_short.toml", "--basis", "1-3", "--seeds", "2", "--out", &dir])
+            .args(["--json"])
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(root())
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let phis: Vec<(u64, u64, f64)> = v["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| (r["basis"].as_u64().unwrap(), r["seed"].as_u64().unwrap(), r["phi"].as_f64().unwrap()))
+            .collect();
+        (std::fs::read(root().join(dir).join("best.json")).unwrap(), phis)
+    };
+    let (one, two) = (run("1"), run("2"));
+    assert_eq!(one.1.len(), 6, "{:?}", one.1);
+    assert_eq!(one, two, "a search over sizes differs between 1 and 2 threads");
+}
+
+#[test]
+fn basis_lists_and_ranges_are_checked() {
+    for (bad, why) in
+        [("0", "at least 1"), ("3-1", "downwards"), ("1,1", "listed twice"), ("x", "not a count")]
+    {
+        let out = densest(&[
+            "run",
+            "tests/inputs/octagon_short.toml",
+            "--basis",
+            bad,
+            "--out",
+            "target/test-out/bad",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(why), "{bad}: {err}");
+    }
+}

@@ -3,6 +3,7 @@
 //! `main` only parses arguments and turns errors into a message and an exit
 //! code; each subcommand lives in its own module under `cmd/`.
 
+mod basis_sizes;
 mod cmd;
 mod data;
 mod gsd_export;

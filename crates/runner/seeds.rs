@@ -115,6 +115,8 @@ pub fn run_items<T: Sync, R: Send>(items: &[T], bar: &Bar, work: impl Fn(&T) -> 
 pub struct SeedResult {
     /// Seed number.
     pub seed: u64,
+    /// Particles per cell.
+    pub basis: usize,
     /// The search outcome.
     pub outcome: Outcome,
     /// Time this seed ran on a core.
@@ -182,6 +184,17 @@ impl Observer for SeedObserver<'_> {
     }
 }
 
+/// One ASC search to run: a seed at a basis size, with packings of that
+/// size to quench from besides the random starts.
+pub struct AscTask {
+    /// Seed number: the random stream is `ChaCha8Rng::seed_from_u64(seed)`.
+    pub seed: u64,
+    /// Particles per cell.
+    pub basis: usize,
+    /// Given starts ([`SeedSearch::from_random_with_starts`]).
+    pub starts: Vec<Packing>,
+}
+
 /// One seed between its slices.
 struct SeedTask<'a> {
     search: SeedSearch<'a>,
@@ -189,25 +202,49 @@ struct SeedTask<'a> {
     observer: SeedObserver<'a>,
 }
 
-/// Runs every seed of the plan on rayon's threads. The seeds take turns: a
-/// thread runs a seed for a slice, then turns to the seed with the fewest
-/// trial movements, so seeds of unequal cost per movement finish together
-/// and a slower core simply does fewer slices. Each seed's result depends
-/// only on its own random stream, not on how its run was cut.
+/// Runs seeds 1..=S of the plan at its one basis size (`plan.basis`), from
+/// `start` if given, else from random starts; see [`run_asc_tasks`].
 pub fn run_asc_seeds(
     plan: &RunPlan,
     start: Option<&Packing>,
     reference: Option<f64>,
     bar: &Bar,
 ) -> Vec<SeedResult> {
+    let tasks =
+        (1..=plan.seeds).map(|seed| AscTask { seed, basis: plan.basis, starts: Vec::new() }).collect();
+    run_asc_tasks(plan, start, tasks, reference, bar)
+}
+
+/// Runs every task on rayon's threads with the plan's shape and schedule,
+/// from `start` if given, else from random starts and the task's own
+/// starts. The tasks take turns: a thread runs a task for a slice, then
+/// turns to the task with the fewest trial movements, so tasks of unequal
+/// cost per movement finish together and a slower core simply does fewer
+/// slices. Each result depends only on its task (seed, size, starts), not
+/// on how its run was cut. Results are ordered by basis size, then seed.
+pub fn run_asc_tasks(
+    plan: &RunPlan,
+    start: Option<&Packing>,
+    tasks: Vec<AscTask>,
+    reference: Option<f64>,
+    bar: &Bar,
+) -> Vec<SeedResult> {
     let shared = Mutex::new((0.0, 0));
     let started = Instant::now();
     let shape = &plan.shape.shape;
-    let tasks: Vec<Mutex<SeedTask<'_>>> = (1..=plan.seeds)
-        .map(|seed| {
+    let labels: Vec<(u64, usize)> = tasks.iter().map(|t| (t.seed, t.basis)).collect();
+    let tasks: Vec<Mutex<SeedTask<'_>>> = tasks
+        .into_iter()
+        .map(|task| {
             let search = match start {
                 Some(p) => SeedSearch::from_start(shape, p.clone(), &plan.schedule),
-                None => SeedSearch::from_random(shape, plan.basis, plan.start_density, &plan.schedule),
+                None => SeedSearch::from_random_with_starts(
+                    shape,
+                    task.basis,
+                    plan.start_density,
+                    &plan.schedule,
+                    task.starts,
+                ),
             };
             let observer = SeedObserver {
                 bar,
@@ -219,19 +256,19 @@ pub fn run_asc_seeds(
                 slice_started: started,
                 trial_moves: 0,
             };
-            Mutex::new(SeedTask { search, rng: ChaCha8Rng::seed_from_u64(seed), observer })
+            Mutex::new(SeedTask { search, rng: ChaCha8Rng::seed_from_u64(task.seed), observer })
         })
         .collect();
-    // Seeds waiting for a thread, by (trial movements, seed).
-    let waiting = Mutex::new((1..=plan.seeds).map(|seed| (0u64, seed)).collect::<BTreeSet<_>>());
+    // Tasks waiting for a thread, by (trial movements, index).
+    let waiting = Mutex::new((0..tasks.len()).map(|i| (0u64, i)).collect::<BTreeSet<_>>());
     let results = Mutex::new(Vec::new());
     let worker = || {
         loop {
             // (The queue's lock must not be held while the seed runs.)
             let next = waiting.lock().expect("seed queue").pop_first();
-            let Some((_, seed)) = next else { break };
-            // Only the thread that took the seed from the queue locks it.
-            let mut guard = tasks[(seed - 1) as usize].lock().expect("seed");
+            let Some((_, index)) = next else { break };
+            // Only the thread that took the task from the queue locks it.
+            let mut guard = tasks[index].lock().expect("seed");
             let task = &mut *guard;
             let t0 = Instant::now();
             task.observer.slice_started = t0;
@@ -243,10 +280,17 @@ pub fn run_asc_seeds(
             match outcome {
                 Some(outcome) => {
                     bar.inc();
-                    results.lock().expect("results").push(SeedResult { seed, outcome, elapsed, time_to_gap });
+                    let (seed, basis) = labels[index];
+                    results.lock().expect("results").push(SeedResult {
+                        seed,
+                        basis,
+                        outcome,
+                        elapsed,
+                        time_to_gap,
+                    });
                 }
                 None => {
-                    waiting.lock().expect("seed queue").insert((moves, seed));
+                    waiting.lock().expect("seed queue").insert((moves, index));
                 }
             }
         }
@@ -257,11 +301,12 @@ pub fn run_asc_seeds(
         }
     });
     let mut results = results.into_inner().expect("results");
-    results.sort_by_key(|r| r.seed);
+    results.sort_by_key(|r| (r.basis, r.seed));
     results
 }
 
-/// The best ASC result: highest φ, lowest seed on ties.
+/// The best ASC result: highest φ; on ties the first (results come by
+/// basis size, then seed).
 pub fn best_of(results: &[SeedResult]) -> &SeedResult {
     results
         .iter()

@@ -1,16 +1,18 @@
 //! `densest check [NAME ...] [--quick] [--cases FILE]`: runs the reference
 //! cases (`tests/check.toml`, compiled in) and compares each best density
-//! with its tabulated value from the project's copy of the seed tables.
+//! (over the run file's basis sizes, searched as `densest run` does) with
+//! its tabulated value from the project's copy of the seed tables.
 //!
 //! The built-in cases run the built-in copies of their run files, so an
 //! installed binary checks itself anywhere. Cases from another file
 //! (`--cases`, or `DENSEST_CHECK_CASES`) name run files relative to the
 //! working directory, falling back to the built-in copies.
 
+use crate::basis_sizes;
 use crate::data;
 use crate::input::run_file::plan;
 use crate::reference;
-use crate::seeds::{self, Bar, best_of, run_asc_seeds};
+use crate::seeds::{self, Bar};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use serde::Deserialize;
@@ -99,10 +101,10 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
             entry.value().ok_or_else(|| anyhow!("reference {} has no numeric value", case.reference))?;
         let plan = plan(&resolve(&case.run, builtin), &[], None, Some(case.seeds))?;
         let t0 = Instant::now();
-        let bar = Bar::new(plan.seeds, "seeds");
-        let results = run_asc_seeds(&plan, None, Some(tab), &bar);
+        let bar = Bar::new(basis_sizes::task_count(&plan), "searches");
+        let results = basis_sizes::search(&plan, None, Some(tab), &bar);
         bar.finish();
-        let found = best_of(&results).outcome.phi;
+        let found = basis_sizes::best_overall(&results).outcome.phi;
         let diff = found - tab;
         let ok = match case.kind {
             Kind::Optimum => diff.abs() <= case.tolerance || (diff > 0.0 && diff <= ROUNDING_SLACK),

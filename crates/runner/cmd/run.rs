@@ -1,18 +1,22 @@
-//! `densest run FILE [--basis N] [--seeds S] [--set key=value] [--out DIR] [--json]`.
+//! `densest run FILE [--basis N|N,M,..|A-B] [--seeds S] [--set key=value] [--out DIR] [--json]`.
 //!
-//! Seeds run in parallel through [`crate::seeds`], so results do not
-//! depend on the thread count. SIGINT (Ctrl-C) or SIGTERM stops every seed
-//! and still writes the best packing so far, marked as interrupted; the
-//! exit code is then 130 or 143.
+//! Searches every seed at every basis size of the plan (a bare shape file:
+//! N = 1…6; see [`crate::input::run_file`] for which sizes a run file and
+//! `--basis` give) through [`crate::basis_sizes`], so results do not
+//! depend on the thread count, and reports the densest packing over all
+//! sizes with one table row per size. SIGINT (Ctrl-C) or SIGTERM stops
+//! every seed and still writes the best packing so far, marked as
+//! interrupted; the exit code is then 130 or 143.
 
+use crate::basis_sizes::{self, best_overall, best_per_size};
 use crate::input::packing_file::PackingJson;
 use crate::input::run_file::{load_start, plan};
 use crate::output::write_packing;
 use crate::reference;
-use crate::seeds::{self, Bar, best_of, run_asc_seeds};
+use crate::seeds::{self, Bar, SeedResult};
 use anyhow::{Result, bail};
 use clap::Args;
-use densest_asc::Neighbourhood;
+use densest_asc::{Neighbourhood, Structure, StructureTolerances, structure};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -22,9 +26,10 @@ use std::time::Instant;
 pub struct RunArgs {
     /// Run file (`runs/*.toml`) or shape file (`shapes/*.toml`, run with defaults).
     file: PathBuf,
-    /// Particles per cell (overrides the file).
-    #[arg(long)]
-    basis: Option<usize>,
+    /// Particles per cell: one size, a list `1,2,4` or a range `1-8`; every
+    /// divisor of them is searched too (overrides the file).
+    #[arg(long, value_name = "SIZES")]
+    basis: Option<String>,
     /// Number of seeds; seeds 1..=S run in parallel (overrides the file).
     #[arg(long)]
     seeds: Option<u64>,
@@ -50,7 +55,7 @@ pub struct RunArgs {
 
 /// Runs `densest run`.
 pub fn run(args: RunArgs) -> Result<ExitCode> {
-    let mut plan = plan(&args.file, &args.sets, args.basis, args.seeds)?;
+    let mut plan = plan(&args.file, &args.sets, args.basis.as_deref(), args.seeds)?;
     if args.no_fine_tune {
         plan.schedule.fine_tune = None;
     }
@@ -61,17 +66,30 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&plan.name));
     seeds::install_stop_handler();
     let t0 = Instant::now();
-    let bar = Bar::new(plan.seeds, "seeds");
+    let bar = Bar::new(basis_sizes::task_count(&plan), "searches");
     let reference = match &plan.reference {
         Some(id) => Some(reference::find(id)?),
         None => None,
     };
-    let results = run_asc_seeds(&plan, start.as_ref(), reference.as_ref().and_then(|e| e.value()), &bar);
+    let results =
+        basis_sizes::search(&plan, start.as_ref(), reference.as_ref().and_then(|e| e.value()), &bar);
     bar.finish();
     let elapsed = t0.elapsed().as_secs_f64();
     let interrupted = seeds::stop_requested();
-    let best = best_of(&results);
+    if results.is_empty() {
+        eprintln!("densest: stopped before any search ran; nothing written");
+        return Ok(seeds::stopped_exit_code());
+    }
+    let best = best_overall(&results);
     let shape = &plan.shape.shape;
+    let sizes: Vec<SizeRow<'_>> = best_per_size(&results)
+        .into_iter()
+        .map(|r| SizeRow {
+            best: r,
+            structure: structure(shape, &r.outcome.best, &StructureTolerances::default()),
+            seconds: results.iter().filter(|s| s.basis == r.basis).map(|s| s.elapsed.as_secs_f64()).sum(),
+        })
+        .collect();
     // Every result is re-checked before it is reported.
     let near = Neighbourhood::new(&best.outcome.best, shape.circumradius());
     if near.any_overlap(shape) {
@@ -89,7 +107,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             .iter()
             .map(|r| {
                 serde_json::json!({
-                    "seed": r.seed, "phi": r.outcome.phi, "elapsed_s": r.elapsed.as_secs_f64(),
+                    "seed": r.seed, "basis": r.basis, "phi": r.outcome.phi, "elapsed_s": r.elapsed.as_secs_f64(),
                     "trial_moves": r.outcome.trial_moves, "cycles": r.outcome.cycles,
                     "seconds_to_gap_1e-4": r.time_to_gap[0], "seconds_to_gap_1e-6": r.time_to_gap[1],
                 })
@@ -98,30 +116,32 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         let reference = reference
             .as_ref()
             .and_then(|e| e.value().map(|v| serde_json::json!({"phi": v, "source": e.source, "id": e.id})));
+        let sizes: Vec<_> = sizes
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "basis": s.best.basis, "phi": s.best.outcome.phi, "seed": s.best.seed,
+                    "primitive_basis": s.structure.primitive_basis, "group": s.structure.group.name(),
+                    "certified": s.structure.certified, "elapsed_s": s.seconds,
+                })
+            })
+            .collect();
         let out = serde_json::json!({
-            "best": json, "runs": runs, "reference": reference, "elapsed_s": elapsed,
+            "best": json, "runs": runs, "sizes": sizes, "reference": reference, "elapsed_s": elapsed,
             "interrupted": json.interrupted, "out": out_dir,
         });
         println!("{}", serde_json::to_string(&out)?);
     } else {
-        println!("{}: {} with N = {}, {} seeds", plan.name, shape.label(), plan.basis, plan.seeds);
-        println!(
-            "{:>6}  {:>14}  {:>9}  {:>12}  {:>11}  {:>11}",
-            "seed", "phi", "seconds", "trial moves", "s to δ<1e-4", "s to δ<1e-6"
+        print_table(&plan.name, shape.label(), &plan.sizes, plan.seeds, &results, &sizes);
+        let overall =
+            sizes.iter().find(|s| std::ptr::eq(s.best, best)).expect("the best is some size's best");
+        print!(
+            "best: N = {}, seed {}, phi = {:.12}, {}",
+            best.basis,
+            best.seed,
+            best.outcome.phi,
+            describe(&overall.structure)
         );
-        let secs = |t: Option<f64>| t.map_or("-".to_string(), |t| format!("{t:.2}"));
-        for r in &results {
-            println!(
-                "{:>6}  {:>14.10}  {:>9.2}  {:>12}  {:>11}  {:>11}",
-                r.seed,
-                r.outcome.phi,
-                r.elapsed.as_secs_f64(),
-                r.outcome.trial_moves,
-                secs(r.time_to_gap[0]),
-                secs(r.time_to_gap[1])
-            );
-        }
-        print!("best: seed {} phi = {:.12}", best.seed, best.outcome.phi);
         if let Some((e, v)) = reference.as_ref().and_then(|e| e.value().map(|v| (e, v))) {
             print!("   reference {} = {:.12} (found − reference = {:+.3e})", e.id, v, best.outcome.phi - v);
         }
@@ -132,4 +152,75 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         println!("wrote {}/best.json, best.svg, best.png ({elapsed:.1} s)", out_dir.display());
     }
     Ok(if json.interrupted { seeds::stopped_exit_code() } else { ExitCode::SUCCESS })
+}
+
+/// The best search at one basis size, with its structure and the seeds'
+/// time on a core.
+struct SizeRow<'a> {
+    best: &'a SeedResult,
+    structure: Structure,
+    seconds: f64,
+}
+
+/// A structure in a few words: primitive basis, plane group, certificate.
+fn describe(s: &Structure) -> String {
+    format!(
+        "primitive basis {}, {}, {}",
+        s.primitive_basis,
+        s.group.name(),
+        if s.certified { "certified jammed" } else { "not certified" }
+    )
+}
+
+/// The table: every seed for a one-size search, then one row per size.
+fn print_table(
+    name: &str,
+    label: &str,
+    sizes: &[usize],
+    seeds: u64,
+    results: &[SeedResult],
+    rows: &[SizeRow<'_>],
+) {
+    let list = sizes.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ");
+    println!("{name}: {label} with N = {list}, {seeds} seeds");
+    if let [n] = sizes {
+        println!(
+            "{:>6}  {:>14}  {:>9}  {:>12}  {:>11}  {:>11}",
+            "seed", "phi", "seconds", "trial moves", "s to δ<1e-4", "s to δ<1e-6"
+        );
+        let secs = |t: Option<f64>| t.map_or("-".to_string(), |t| format!("{t:.2}"));
+        for r in results.iter().filter(|r| r.basis == *n) {
+            println!(
+                "{:>6}  {:>14.10}  {:>9.2}  {:>12}  {:>11}  {:>11}",
+                r.seed,
+                r.outcome.phi,
+                r.elapsed.as_secs_f64(),
+                r.outcome.trial_moves,
+                secs(r.time_to_gap[0]),
+                secs(r.time_to_gap[1])
+            );
+        }
+    }
+    println!(
+        "{:>3}  {:>14}  {:>4}  {:>9}  {:>5}  {:>9}  {:>9}",
+        "N", "best phi", "seed", "primitive", "group", "certified", "seconds"
+    );
+    for row in rows {
+        let s = &row.structure;
+        let note = if s.primitive_basis < row.best.basis {
+            format!("  (a {}-particle packing)", s.primitive_basis)
+        } else {
+            String::new()
+        };
+        println!(
+            "{:>3}  {:>14.10}  {:>4}  {:>9}  {:>5}  {:>9}  {:>9.1}{note}",
+            row.best.basis,
+            row.best.outcome.phi,
+            row.best.seed,
+            s.primitive_basis,
+            s.group.name(),
+            if s.certified { "yes" } else { "no" },
+            row.seconds
+        );
+    }
 }

@@ -1,7 +1,9 @@
 //! The one parser of numbers and ranges on command lines and in files: a
 //! number (`0.3`, `-1e-3`), a fraction (`1/100`), a comma list of them, or
 //! a range `A:B:N` of N evenly spaced values from A to B inclusive (in
-//! equal steps, or in equal ratios for a logarithmic range).
+//! equal steps, or in equal ratios for a logarithmic range). Basis sizes
+//! are counts: one (`4`), a comma list (`1,2,4`), an inclusive range (`1-8`)
+//! or a list of both (`1-3,6`).
 
 use anyhow::{Result, anyhow, bail};
 
@@ -104,6 +106,37 @@ pub fn parse_list(text: &str) -> Result<Vec<f64>> {
     text.split(',').map(parse_number).collect()
 }
 
+/// Basis sizes: a count, a comma list of counts and inclusive ranges
+/// `A-B` (`4`, `1,2,4`, `1-8`, `1-3,6`), ascending; refuses 0, a repeated
+/// size and an empty range.
+pub fn parse_sizes(text: &str) -> Result<Vec<usize>> {
+    let count = |t: &str| -> Result<usize> {
+        let n: usize = t.trim().parse().map_err(|_| anyhow!("basis {text:?}: {t:?} is not a count"))?;
+        if n == 0 {
+            bail!("basis {text:?}: each basis must be at least 1 particle");
+        }
+        Ok(n)
+    };
+    let mut sizes = Vec::new();
+    for part in text.split(',') {
+        match part.split_once('-') {
+            Some((a, b)) => {
+                let (a, b) = (count(a)?, count(b)?);
+                if a > b {
+                    bail!("basis {text:?}: the range {part:?} runs downwards");
+                }
+                sizes.extend(a..=b);
+            }
+            None => sizes.push(count(part)?),
+        }
+    }
+    sizes.sort_unstable();
+    if let Some(w) = sizes.windows(2).find(|w| w[0] == w[1]) {
+        bail!("basis {text:?}: size {} is listed twice", w[0]);
+    }
+    Ok(sizes)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,6 +149,25 @@ mod tests {
         assert!(parse_number("1/0").unwrap_err().to_string().contains("not a finite number"));
         assert!(parse_positive("-1", "--aspect").unwrap_err().to_string().contains("positive"));
         assert_eq!(parse_list("0.2,1/2").unwrap(), [0.2, 0.5]);
+    }
+
+    #[test]
+    fn basis_sizes_are_counts_lists_and_ranges() {
+        assert_eq!(parse_sizes("4").unwrap(), [4]);
+        assert_eq!(parse_sizes("4,1, 2").unwrap(), [1, 2, 4]);
+        assert_eq!(parse_sizes("1-4").unwrap(), [1, 2, 3, 4]);
+        assert_eq!(parse_sizes("1-3,6").unwrap(), [1, 2, 3, 6]);
+        for (bad, why) in [
+            ("0", "at least 1"),
+            ("1-0", "at least 1"),
+            ("3-1", "downwards"),
+            ("1,x", "not a count"),
+            ("1-3,2", "listed twice"),
+            ("-2", "not a count"),
+        ] {
+            let e = parse_sizes(bad).unwrap_err().to_string();
+            assert!(e.contains(why), "{bad}: {e}");
+        }
     }
 
     #[test]

@@ -1,6 +1,15 @@
-//! Run files (`runs/*.toml`): a shape file, a basis size, seeds and the
+//! Run files (`runs/*.toml`): a shape file, basis sizes, seeds and the
 //! search schedule, so that a published run can be repeated by name.
+//!
+//! Which basis sizes a run searches: a run file naming one `basis = N`
+//! searches N alone, from random starts, as it always has (so published
+//! runs repeat move for move). A list (`basis = [1, 2, 4]`), a range
+//! (`basis = "1-6"`), `--basis` on the command line (even a single size)
+//! and a bare shape file (N = 1…6) search the sizes and every divisor of
+//! them, each size also starting from supercells of its divisors' best
+//! packings, so a larger size never ends below a smaller one.
 
+use crate::input::numbers::parse_sizes;
 use crate::input::packing_file::read as read_packing;
 use crate::input::shape_file::{LoadedShape, line_of, load_shape, parse_sets, parse_shape};
 use crate::input::{Kind, exists, expect_kind, read_toml};
@@ -43,6 +52,19 @@ pub struct FineTuneSpec {
     stage: StageSpec,
 }
 
+/// A run file's `basis`: one size, a list, or a string the basis parser reads
+/// (`"1-6"`, `"1,2,4"`).
+#[derive(Debug, Deserialize, Clone)]
+#[serde(untagged)]
+pub enum BasisSpec {
+    /// One size, searched alone.
+    One(usize),
+    /// A list of sizes.
+    List(Vec<usize>),
+    /// Sizes as text ([`parse_sizes`]).
+    Text(String),
+}
+
 /// A given starting packing: a packing file, relative to the run file.
 #[derive(Debug, Deserialize, Clone)]
 #[serde(deny_unknown_fields)]
@@ -63,8 +85,8 @@ pub struct RunFile {
     /// Parameter overrides of the shape file.
     #[serde(default)]
     set: BTreeMap<String, f64>,
-    /// Particles per cell.
-    basis: Option<usize>,
+    /// Particles per cell: one size, a list or a range.
+    basis: Option<BasisSpec>,
     /// Number of seeds (seeds 1..=S).
     seeds: Option<u64>,
     /// Reference entry id in the seed tables.
@@ -93,8 +115,12 @@ pub struct RunFile {
 pub struct RunPlan {
     /// The shape.
     pub shape: LoadedShape,
-    /// Particles per cell.
+    /// Particles per cell of a search at one size (a sweep point): the
+    /// run file's basis, the smallest of its sizes, 1 for a shape file.
     pub basis: usize,
+    /// Every basis size `densest run` searches, ascending: the run file's
+    /// one basis alone, or the requested sizes and all their divisors.
+    pub sizes: Vec<usize>,
     /// Seeds 1..=S.
     pub seeds: u64,
     /// Reference id.
@@ -111,8 +137,10 @@ pub struct RunPlan {
 
 /// Defaults for a bare shape file given to `densest run`.
 pub const DEFAULT_SEEDS: u64 = 4;
-/// Default basis size.
+/// Basis size of a one-size search of a shape file.
 pub const DEFAULT_BASIS: usize = 1;
+/// The largest basis size searched for a bare shape file (all of 1..=it).
+pub const DEFAULT_MAX_BASIS: usize = 6;
 /// Default density of random initial packings.
 pub const DEFAULT_START_DENSITY: f64 = 0.2;
 
@@ -261,7 +289,15 @@ pub fn parse_run(path: &Path, text: &str, sets: &[(String, f64)]) -> Result<RunP
             ),
         };
     }
-    let basis = run.basis.unwrap_or(DEFAULT_BASIS);
+    let sizes = match &run.basis {
+        None => vec![DEFAULT_BASIS],
+        Some(BasisSpec::One(n)) => vec![*n],
+        Some(BasisSpec::List(list)) => {
+            let text = list.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(",");
+            with_divisors(&parse_sizes(&text).map_err(|e| anyhow!("{name}: {e}"))?)
+        }
+        Some(BasisSpec::Text(text)) => with_divisors(&parse_sizes(text).map_err(|e| anyhow!("{name}: {e}"))?),
+    };
     let seeds = run.seeds.unwrap_or(DEFAULT_SEEDS);
     let start_density = run.start_density.unwrap_or(DEFAULT_START_DENSITY);
     if !(start_density > 0.0 && start_density < 1.0) {
@@ -270,7 +306,8 @@ pub fn parse_run(path: &Path, text: &str, sets: &[(String, f64)]) -> Result<RunP
     Ok(RunPlan {
         reference: run.reference.clone().or_else(|| shape.reference.clone()),
         shape,
-        basis,
+        basis: sizes[0],
+        sizes,
         seeds,
         start_density,
         schedule,
@@ -286,6 +323,7 @@ pub fn plan_for_shape(path: &Path, text: &str, sets: &[(String, f64)]) -> Result
         reference: shape.reference.clone(),
         shape,
         basis: DEFAULT_BASIS,
+        sizes: (1..=DEFAULT_MAX_BASIS).collect(),
         seeds: DEFAULT_SEEDS,
         start_density: DEFAULT_START_DENSITY,
         schedule: Schedule::default(),
@@ -301,9 +339,18 @@ pub fn plan_from_text(path: &Path, kind: Kind, text: &str, sets: &[(String, f64)
     if kind == Kind::Shape { plan_for_shape(path, text, sets) } else { parse_run(path, text, sets) }
 }
 
+/// Every divisor of every size, ascending.
+pub fn with_divisors(sizes: &[usize]) -> Vec<usize> {
+    let mut all: Vec<usize> =
+        sizes.iter().flat_map(|&n| (1..=n).filter(move |d| n.is_multiple_of(*d))).collect();
+    all.sort_unstable();
+    all.dedup();
+    all
+}
+
 /// Loads the plan from a run or shape file with the command-line overrides
-/// (`--set`, `--basis`, `--seeds`).
-pub fn plan(path: &Path, sets: &[String], basis: Option<usize>, seeds: Option<u64>) -> Result<RunPlan> {
+/// (`--set`, `--basis` as [`parse_sizes`] reads it, `--seeds`).
+pub fn plan(path: &Path, sets: &[String], basis: Option<&str>, seeds: Option<u64>) -> Result<RunPlan> {
     let sets = parse_sets(sets)?;
     let (kind, text) = read_toml(path)?;
     let mut plan = plan_from_text(path, kind, &text, &sets)?;
@@ -312,13 +359,22 @@ pub fn plan(path: &Path, sets: &[String], basis: Option<usize>, seeds: Option<u6
         plan.reference = reference::lookup(&plan.shape.family, &plan.shape.params)?.map(|e| e.id);
     }
     if let Some(b) = basis {
-        plan.basis = b;
+        plan.sizes = with_divisors(&parse_sizes(b).map_err(|e| anyhow!("--basis: {e}"))?);
+        plan.basis = plan.sizes[0];
     }
     if let Some(s) = seeds {
         plan.seeds = s;
     }
-    if plan.basis == 0 {
+    if plan.sizes.contains(&0) {
         bail!("{}: basis must be at least 1", path.display());
+    }
+    if plan.start.is_some() && plan.sizes.len() > 1 {
+        bail!(
+            "{}: a start packing fixes the basis size, but {} sizes are searched ({:?})",
+            path.display(),
+            plan.sizes.len(),
+            plan.sizes
+        );
     }
     if plan.seeds == 0 {
         bail!("{}: seeds must be at least 1", path.display());
@@ -334,4 +390,34 @@ pub fn load_start(plan: &RunPlan) -> Result<Option<Packing>> {
         bail!("{}: the start packing has {} particles but basis is {}", path.display(), p.len(), plan.basis);
     }
     Ok(Some(p))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sizes_of(text: &str) -> Result<Vec<usize>> {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("runs/test.toml");
+        Ok(parse_run(&path, &format!("shape = \"../shapes/octagon.toml\"\n{text}"), &[])?.sizes)
+    }
+
+    #[test]
+    fn one_basis_runs_alone_and_lists_add_their_divisors() {
+        assert_eq!(sizes_of("").unwrap(), [1]);
+        assert_eq!(sizes_of("basis = 4").unwrap(), [4]);
+        assert_eq!(sizes_of("basis = [4, 3]").unwrap(), [1, 2, 3, 4]);
+        assert_eq!(sizes_of("basis = \"1-6\"").unwrap(), [1, 2, 3, 4, 5, 6]);
+        assert_eq!(sizes_of("basis = \"6\"").unwrap(), [1, 2, 3, 6]);
+        assert!(sizes_of("basis = [2, 2]").unwrap_err().to_string().contains("listed twice"));
+        assert_eq!(with_divisors(&[4, 6]), [1, 2, 3, 4, 6]);
+    }
+
+    #[test]
+    fn a_shape_file_searches_one_to_six() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("shapes/octagon.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let plan = plan_for_shape(&path, &text, &[]).unwrap();
+        assert_eq!(plan.sizes, [1, 2, 3, 4, 5, 6]);
+        assert_eq!(plan.basis, 1);
+    }
 }
