@@ -281,3 +281,70 @@ fn basis_lists_and_ranges_are_checked() {
         assert!(err.contains(why), "{bad}: {err}");
     }
 }
+
+#[test]
+fn a_run_names_the_structure_of_what_it_found() {
+    // The pentagon's double lattice: two particles turned by π, so the
+    // packing is centrally symmetric though the pentagon is not.
+    let v = run_json(&["runs/pentagon_N2.toml", "--seeds", "1", "--out", "target/test-out/pent-structure"]);
+    let s = &v["best"]["structure"];
+    assert_eq!(s["primitive_basis"], 2, "{s}");
+    assert_eq!(s["centrally_symmetric_basis"], true, "{s}");
+    assert_eq!(
+        (s["convex"].as_bool(), s["centrally_symmetric_particle"].as_bool()),
+        (Some(true), Some(false)),
+        "{s}"
+    );
+    assert_eq!(s["certified"], true, "{s}");
+    assert!(s["group"].as_str().unwrap().starts_with('p'), "{s}");
+    // The file written holds the same structure, and verify recomputes it.
+    let file: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(root().join("target/test-out/pent-structure/best.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(&file["structure"], s);
+    let out = densest(&["verify", "target/test-out/pent-structure/best.json", "--json"]);
+    assert!(out.status.success());
+    let verified: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // (The residual moves with the rounding of positions read back.)
+    for key in [
+        "primitive_basis",
+        "group",
+        "centrally_symmetric_basis",
+        "contacts_per_particle",
+        "rattlers",
+        "certified",
+    ] {
+        assert_eq!(verified["structure"][key], s[key], "{key}: {verified}");
+    }
+    let out = densest(&["verify", "target/test-out/pent-structure/best.json"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("primitive basis     2") && text.contains("certified jammed    yes"), "{text}");
+    // The octagon's lattice found with N = 4 is a 1-particle packing.
+    let v = run_json(&[
+        "tests/inputs/octagon_short.toml",
+        "--basis",
+        "4",
+        "--seeds",
+        "1",
+        "--out",
+        "target/test-out/oct-N4",
+    ]);
+    let at4 = &v["sizes"].as_array().unwrap()[2];
+    assert_eq!((at4["basis"].as_u64(), at4["primitive_basis"].as_u64()), (Some(4), Some(1)), "{at4}");
+    let optimum = 4.0 * (3.0 - 2f64.sqrt()) / 7.0;
+    assert!((at4["phi"].as_f64().unwrap() - optimum).abs() < 1e-9, "{at4}");
+}
+
+#[test]
+fn a_packing_file_without_a_structure_still_verifies() {
+    // Written before packings carried their structure.
+    let path = root().join("runs/bench/octagon_N4_jammed.json");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    assert!(v.get("structure").is_none());
+    let out = densest(&["verify", path.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
+    let verified: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(verified["structure_stated"].is_null());
+    assert!(verified["structure"]["primitive_basis"].as_u64().is_some(), "{verified}");
+}

@@ -1,8 +1,9 @@
 //! `densest verify PACKING.json`: re-checks a packing file with the exact
 //! predicate, recomputes φ, counts the contacts and measures the smallest
-//! gap between the pairs that do not touch.
+//! gap between the pairs that do not touch, and says what the packing is
+//! (its structure, recomputed; a stored one that differs is pointed out).
 
-use crate::input::packing_file::read;
+use crate::input::packing_file::{StructureJson, read};
 use anyhow::Result;
 use clap::Args;
 use densest_asc::Neighbourhood;
@@ -85,11 +86,17 @@ pub fn run(args: VerifyArgs) -> Result<ExitCode> {
     let phi_ok = (v.phi - file.phi).abs() <= 1e-12 * v.phi.max(1.0);
     let area_ok = (shape.area() - file.shape.area).abs() <= 1e-12 * shape.area();
     let ok = v.overlapping_pairs == 0 && phi_ok && area_ok;
+    let s = StructureJson::of(&shape, &packing);
+    let stored_differs = file.structure.as_ref().is_some_and(|stored| {
+        (stored.primitive_basis, &stored.group, stored.certified)
+            != (s.primitive_basis, &s.group, s.certified)
+    });
     if args.json {
         let out = serde_json::json!({
             "ok": ok, "phi": v.phi, "phi_stated": file.phi, "overlapping_pairs": v.overlapping_pairs,
             "pairs_checked": v.pairs_checked, "contacts": v.contacts, "min_gap": if v.min_gap.is_finite() { Some(v.min_gap) } else { None },
             "area": shape.area(), "area_stated": file.shape.area, "basis": packing.len(),
+            "structure": s, "structure_stated": file.structure,
         });
         println!("{}", serde_json::to_string(&out)?);
     } else {
@@ -110,7 +117,28 @@ pub fn run(args: VerifyArgs) -> Result<ExitCode> {
         } else {
             println!("  smallest other gap  none (every pair within reach touches)");
         }
+        println!("  primitive basis     {}", s.primitive_basis);
+        println!("  plane group         {}", s.group);
+        println!(
+            "  centrally symmetric basis {}, particle {}",
+            yes(s.centrally_symmetric_basis),
+            yes(s.centrally_symmetric_particle)
+        );
+        println!("  convex particle     {}", yes(s.convex));
+        println!("  contacts/particle   {:.3}, rattlers {}", s.contacts_per_particle, s.rattlers);
+        let residual = s.residual.map_or("not solved".to_string(), |r| format!("{r:.3e}"));
+        println!("  certified jammed    {} (first-order residual {residual})", yes(s.certified));
+        if stored_differs {
+            println!(
+                "  (the structure stored in the file differs: it was found with other tolerances or another version)"
+            );
+        }
         println!("  {}", if ok { "OK" } else { "FAILED" });
     }
     Ok(if ok { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+/// `yes` or `no`.
+fn yes(b: bool) -> &'static str {
+    if b { "yes" } else { "no" }
 }

@@ -3,7 +3,7 @@
 
 use crate::input::shape_file::{EdgeSpec, edge_from_spec, edge_to_spec};
 use anyhow::{Context, Result, anyhow, bail};
-use densest_asc::Packing;
+use densest_asc::{Packing, Structure, StructureTolerances, structure};
 use densest_shapes::{Edge, Shape, Vec2};
 use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
@@ -35,6 +35,56 @@ pub struct ShapeJson {
     pub edges: Vec<EdgeSpec>,
 }
 
+/// What a packing is ([`densest_asc::structure`] with the default
+/// tolerances), as stored in a packing file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StructureJson {
+    /// Particles in the smallest cell that generates the same packing.
+    pub primitive_basis: usize,
+    /// Plane group of the set of placed shapes (`p1`, `p2`, `pg`, `p2gg`, ...).
+    pub group: String,
+    /// Whether the packing is invariant under a point inversion.
+    pub centrally_symmetric_basis: bool,
+    /// Whether the shape is convex.
+    pub convex: bool,
+    /// Whether the shape equals its point reflection.
+    pub centrally_symmetric_particle: bool,
+    /// Mean number of contacts per particle.
+    pub contacts_per_particle: f64,
+    /// Particles touching fewer than three others.
+    pub rattlers: usize,
+    /// Whether the polishing linear program proves the packing jammed to
+    /// first order.
+    pub certified: bool,
+    /// That linear program's optimum (0 when jammed; `null` if it could not
+    /// be solved).
+    pub residual: Option<f64>,
+}
+
+impl StructureJson {
+    /// The structure of a packing of `shape`.
+    pub fn of(shape: &Shape, packing: &Packing) -> StructureJson {
+        StructureJson::from(&structure(shape, packing, &StructureTolerances::default()))
+    }
+}
+
+impl From<&Structure> for StructureJson {
+    fn from(s: &Structure) -> StructureJson {
+        StructureJson {
+            primitive_basis: s.primitive_basis,
+            group: s.group.name().to_string(),
+            centrally_symmetric_basis: s.centrally_symmetric_basis,
+            convex: s.convex,
+            centrally_symmetric_particle: s.centrally_symmetric_particle,
+            contacts_per_particle: s.contacts_per_particle,
+            rattlers: s.rattlers,
+            certified: s.certified,
+            residual: Some(s.residual).filter(|r| r.is_finite()),
+        }
+    }
+}
+
 /// A packing file.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -52,13 +102,16 @@ pub struct PackingJson {
     pub particles: Vec<ParticleJson>,
     /// The shape.
     pub shape: ShapeJson,
+    /// What the packing is (absent in files written before it was stored).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub structure: Option<StructureJson>,
     /// Set when the run was stopped before it finished.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub interrupted: bool,
 }
 
 impl PackingJson {
-    /// Describes a packing of `shape`.
+    /// Describes a packing of `shape`, with its structure.
     pub fn new(
         packing: &Packing,
         shape: &Shape,
@@ -84,6 +137,7 @@ impl PackingJson {
                 area: shape.area(),
                 edges: shape.edges().map(|e| edge_to_spec(&e)).collect(),
             },
+            structure: Some(StructureJson::of(shape, packing)),
             interrupted: false,
         }
     }
@@ -140,4 +194,30 @@ impl PackingJson {
 pub fn read(path: &Path) -> Result<PackingJson> {
     let text = crate::input::read_text(path).with_context(|| format!("{}: cannot read", path.display()))?;
     serde_json::from_str(&text).map_err(|e| anyhow!("{}: {e}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use densest_shapes::families;
+
+    #[test]
+    fn the_structure_is_stored_and_an_older_file_without_it_reads() {
+        let square = families::fat_cross(1.0).unwrap();
+        let lattice = Matrix2::new(2.0, 0.0, 0.0, 2.0);
+        let one = Packing { lattice, frac: vec![Vec2::new(0.5, 0.5)], angle: vec![0.0] };
+        let four = densest_asc::supercells(&one, 4).swap_remove(0);
+        let json = PackingJson::new(&four, &square, "fat_cross", &[("w".into(), 1.0)], Some(1));
+        let s = json.structure.clone().unwrap();
+        assert_eq!((json.basis, s.primitive_basis, s.group.as_str()), (4, 1, "p4m"));
+        assert!(s.certified && s.convex && s.centrally_symmetric_particle);
+        let text = serde_json::to_string(&json).unwrap();
+        let back: PackingJson = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.structure, Some(s));
+        let mut old: serde_json::Value = serde_json::from_str(&text).unwrap();
+        old.as_object_mut().unwrap().remove("structure");
+        let old: PackingJson = serde_json::from_value(old).unwrap();
+        assert!(old.structure.is_none());
+        old.to_packing("old").unwrap();
+    }
 }
