@@ -21,7 +21,7 @@ pub const CHECK_CASES_VAR: &str = "DENSEST_CHECK_CASES";
 pub const BUILTIN_ROOT: &str = "(built-in)";
 
 /// The repository files compiled in, by their path from the repository root.
-const FILES: [(&str, &str); 17] = [
+const FILES: [(&str, &str); 19] = [
     ("tests/seed_tables.toml", include_str!("../../tests/seed_tables.toml")),
     ("tests/check.toml", include_str!("../../tests/check.toml")),
     ("runs/pentagon_N2.toml", include_str!("../../runs/pentagon_N2.toml")),
@@ -32,6 +32,8 @@ const FILES: [(&str, &str); 17] = [
     ("runs/crescent_k-0.5_N2.toml", include_str!("../../runs/crescent_k-0.5_N2.toml")),
     ("runs/crescent_k-0.8_N2.toml", include_str!("../../runs/crescent_k-0.8_N2.toml")),
     ("runs/spiked_kp0.05_N2.toml", include_str!("../../runs/spiked_kp0.05_N2.toml")),
+    ("runs/records/curved_triangle_k0.3.toml", include_str!("../../runs/records/curved_triangle_k0.3.toml")),
+    ("runs/records/curved_triangle_k0.7.toml", include_str!("../../runs/records/curved_triangle_k0.7.toml")),
     ("shapes/pentagon.toml", include_str!("../../shapes/pentagon.toml")),
     ("shapes/octagon.toml", include_str!("../../shapes/octagon.toml")),
     ("shapes/fat_cross.toml", include_str!("../../shapes/fat_cross.toml")),

@@ -45,6 +45,10 @@ struct Case {
     kind: Kind,
     #[serde(default)]
     quick: bool,
+    /// For `at_least`: the density to reach, when it is above the
+    /// tabulated value (a record this code found; default: the tabulated value).
+    #[serde(default)]
+    floor: Option<f64>,
 }
 
 #[derive(Debug, Deserialize, Default, Clone, Copy, PartialEq)]
@@ -108,7 +112,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         let diff = found - tab;
         let ok = match case.kind {
             Kind::Optimum => diff.abs() <= case.tolerance || (diff > 0.0 && diff <= ROUNDING_SLACK),
-            Kind::AtLeast => diff >= -case.tolerance,
+            Kind::AtLeast => found - case.floor.unwrap_or(tab).max(tab) >= -case.tolerance,
         };
         let over = case.kind == Kind::Optimum && diff > case.tolerance.max(ROUNDING_SLACK);
         let stopped = seeds::stop_requested();
