@@ -171,3 +171,180 @@ fn ctrl_c_stops_and_still_writes_the_best_packing() {
     let out = densest(&["verify", "target/test-out/interrupt/best.json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
 }
+
+/// `densest run ... --json` from the workspace root, parsed.
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["run"];
+    all.extend_from_slice(args);
+    all.push("--json");
+    let out = densest(&all);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The best φ at each basis size of a `run --json` output, by size.
+fn phi_by_size(v: &serde_json::Value) -> Vec<(u64, f64)> {
+    v["sizes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| (s["basis"].as_u64().unwrap(), s["phi"].as_f64().unwrap()))
+        .collect()
+}
+
+#[test]
+fn basis_four_alone_also_runs_its_divisors_and_is_never_below_them() {
+    // Fat cross w = 0.55: its lattice (29/31) is its densest packing; a
+    // 4-particle search from random starts alone ended at 0.9107780.
+    let v = run_json(&[
+        "shapes/fat_cross.toml",
+        "--set",
+        "w=0.55",
+        "--basis",
+        "4",
+        "--seeds",
+        "1",
+        "--out",
+        "target/test-out/fat-cross-N4",
+    ]);
+    let sizes = phi_by_size(&v);
+    assert_eq!(sizes.iter().map(|s| s.0).collect::<Vec<_>>(), [1, 2, 4], "{v}");
+    let (_, at4) = sizes[2];
+    assert!(sizes.iter().all(|&(_, phi)| at4 >= phi), "{sizes:?}");
+    assert!(at4 > 29.0 / 31.0 - 1e-9, "{sizes:?}");
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.iter().map(|r| r["basis"].as_u64().unwrap()).collect::<Vec<_>>(), [1, 2, 4]);
+    // The best is the lattice, reported at the smallest size that holds it;
+    // found again with N = 4, it is a 1-particle packing.
+    assert_eq!(v["best"]["basis"], 1, "{}", v["best"]);
+    let at4 = &v["sizes"].as_array().unwrap()[2];
+    assert_eq!(at4["primitive_basis"], 1, "{at4}");
+    // Curved triangle k = 0.1: a 4-particle search alone ended below the
+    // double lattice (0.9672248 against 0.9675828).
+    let v = run_json(&[
+        "tests/inputs/curved_triangle_short.toml",
+        "--set",
+        "k=0.1",
+        "--basis",
+        "4",
+        "--seeds",
+        "1",
+        "--out",
+        "target/test-out/curved-triangle-N4",
+    ]);
+    let sizes = phi_by_size(&v);
+    assert_eq!(sizes.iter().map(|s| s.0).collect::<Vec<_>>(), [1, 2, 4], "{v}");
+    assert!(sizes[2].1 >= sizes[0].1 && sizes[2].1 >= sizes[1].1, "{sizes:?}");
+}
+
+#[test]
+fn a_search_over_sizes_is_identical_whatever_the_thread_count() {
+    let run = |threads: &str| {
+        let dir = format!("target/test-out/sizes-T{threads}");
+        let out = Command::new(env!("CARGO_BIN_EXE_densest"))
+            .args(["run", "tests/inputs/octagon_short.toml", "--basis", "1-3", "--seeds", "2", "--out", &dir])
+            .args(["--json"])
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(root())
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let phis: Vec<(u64, u64, f64)> = v["runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| (r["basis"].as_u64().unwrap(), r["seed"].as_u64().unwrap(), r["phi"].as_f64().unwrap()))
+            .collect();
+        (std::fs::read(root().join(dir).join("best.json")).unwrap(), phis)
+    };
+    let (one, two) = (run("1"), run("2"));
+    assert_eq!(one.1.len(), 6, "{:?}", one.1);
+    assert_eq!(one, two, "a search over sizes differs between 1 and 2 threads");
+}
+
+#[test]
+fn basis_lists_and_ranges_are_checked() {
+    for (bad, why) in
+        [("0", "at least 1"), ("3-1", "downwards"), ("1,1", "listed twice"), ("x", "not a count")]
+    {
+        let out = densest(&[
+            "run",
+            "tests/inputs/octagon_short.toml",
+            "--basis",
+            bad,
+            "--out",
+            "target/test-out/bad",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(why), "{bad}: {err}");
+    }
+}
+
+#[test]
+fn a_run_names_the_structure_of_what_it_found() {
+    // The pentagon's double lattice: two particles turned by π, so the
+    // packing is centrally symmetric though the pentagon is not.
+    let v = run_json(&["runs/pentagon_N2.toml", "--seeds", "1", "--out", "target/test-out/pent-structure"]);
+    let s = &v["best"]["structure"];
+    assert_eq!(s["primitive_basis"], 2, "{s}");
+    assert_eq!(s["centrally_symmetric_basis"], true, "{s}");
+    assert_eq!(
+        (s["convex"].as_bool(), s["centrally_symmetric_particle"].as_bool()),
+        (Some(true), Some(false)),
+        "{s}"
+    );
+    assert_eq!(s["certified"], true, "{s}");
+    assert!(s["group"].as_str().unwrap().starts_with('p'), "{s}");
+    // The file written holds the same structure, and verify recomputes it.
+    let file: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(root().join("target/test-out/pent-structure/best.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(&file["structure"], s);
+    let out = densest(&["verify", "target/test-out/pent-structure/best.json", "--json"]);
+    assert!(out.status.success());
+    let verified: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // (The residual moves with the rounding of positions read back.)
+    for key in [
+        "primitive_basis",
+        "group",
+        "centrally_symmetric_basis",
+        "contacts_per_particle",
+        "rattlers",
+        "certified",
+    ] {
+        assert_eq!(verified["structure"][key], s[key], "{key}: {verified}");
+    }
+    let out = densest(&["verify", "target/test-out/pent-structure/best.json"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("primitive basis     2") && text.contains("certified jammed    yes"), "{text}");
+    // The octagon's lattice found with N = 4 is a 1-particle packing.
+    let v = run_json(&[
+        "tests/inputs/octagon_short.toml",
+        "--basis",
+        "4",
+        "--seeds",
+        "1",
+        "--out",
+        "target/test-out/oct-N4",
+    ]);
+    let at4 = &v["sizes"].as_array().unwrap()[2];
+    assert_eq!((at4["basis"].as_u64(), at4["primitive_basis"].as_u64()), (Some(4), Some(1)), "{at4}");
+    let optimum = 4.0 * (3.0 - 2f64.sqrt()) / 7.0;
+    assert!((at4["phi"].as_f64().unwrap() - optimum).abs() < 1e-9, "{at4}");
+}
+
+#[test]
+fn a_packing_file_without_a_structure_still_verifies() {
+    // Written before packings carried their structure.
+    let path = root().join("runs/bench/octagon_N4_jammed.json");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    assert!(v.get("structure").is_none());
+    let out = densest(&["verify", path.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stdout));
+    let verified: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(verified["structure_stated"].is_null());
+    assert!(verified["structure"]["primitive_basis"].as_u64().is_some(), "{verified}");
+}
