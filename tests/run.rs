@@ -348,3 +348,17 @@ fn a_packing_file_without_a_structure_still_verifies() {
     assert!(verified["structure_stated"].is_null());
     assert!(verified["structure"]["primitive_basis"].as_u64().is_some(), "{verified}");
 }
+
+#[test]
+fn an_occupied_output_directory_is_refused_before_the_search() {
+    let file = std::env::temp_dir().join(format!("densest-run-occupied-{}", std::process::id()));
+    std::fs::write(&file, "").unwrap();
+    let run = root().join("runs/pentagon_N2.toml");
+    let out = densest(&["run", run.to_str().unwrap(), "--out", file.to_str().unwrap()]);
+    std::fs::remove_file(&file).ok();
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(e.contains("exists and is not a directory"), "{e}");
+    // Refused before the search: nothing of a search's table was printed.
+    assert!(out.stdout.is_empty(), "{}", String::from_utf8_lossy(&out.stdout));
+}

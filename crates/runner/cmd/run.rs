@@ -11,7 +11,7 @@
 use crate::basis_sizes::{self, best_overall, best_per_size};
 use crate::input::packing_file::PackingJson;
 use crate::input::run_file::{load_start, plan};
-use crate::output::write_packing;
+use crate::output::{self, write_packing};
 use crate::reference;
 use crate::seeds::{self, Bar, SeedResult};
 use anyhow::{Result, bail};
@@ -64,6 +64,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     }
     let start = load_start(&plan)?;
     let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&plan.name));
+    output::prepare_dir(&out_dir)?;
     seeds::install_stop_handler();
     let t0 = Instant::now();
     let bar = Bar::new(basis_sizes::task_count(&plan), "searches");

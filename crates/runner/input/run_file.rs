@@ -135,6 +135,20 @@ pub struct RunPlan {
     pub name: String,
 }
 
+/// The run-file names of the kinds of start (`starts = "..."`).
+pub const START_KINDS: [(&str, StartKind); 5] = [
+    ("random", StartKind::Random),
+    ("inverted_pairs", StartKind::InvertedPairs),
+    ("inverted_lattice", StartKind::InvertedLattice),
+    ("alternate", StartKind::Alternate),
+    ("spread", StartKind::Spread),
+];
+
+/// The run-file name of a kind of start.
+pub fn start_kind_name(kind: StartKind) -> &'static str {
+    START_KINDS.iter().find(|(_, k)| *k == kind).map_or("random", |(key, _)| key)
+}
+
 /// Defaults for a bare shape file given to `densest run`.
 pub const DEFAULT_SEEDS: u64 = 4;
 /// Basis size of a one-size search of a shape file.
@@ -279,14 +293,12 @@ pub fn parse_run(path: &Path, text: &str, sets: &[(String, f64)]) -> Result<RunP
         schedule.quenches = q;
     }
     if let Some(a) = &run.starts {
-        schedule.starts = match a.as_str() {
-            "random" => StartKind::Random,
-            "inverted_pairs" => StartKind::InvertedPairs,
-            "inverted_lattice" => StartKind::InvertedLattice,
-            "alternate" => StartKind::Alternate,
-            other => bail!(
-                "{name}: starts = \"{other}\": must be \"random\", \"inverted_pairs\", \"inverted_lattice\" or \"alternate\""
-            ),
+        schedule.starts = match START_KINDS.iter().find(|(key, _)| key == a) {
+            Some(&(_, kind)) => kind,
+            None => {
+                let keys: Vec<String> = START_KINDS.iter().map(|(key, _)| format!("\"{key}\"")).collect();
+                bail!("{name}: starts = \"{a}\": must be one of {}", keys.join(", "))
+            }
         };
     }
     let sizes = match &run.basis {

@@ -5,10 +5,10 @@
 //! reuse a point set up otherwise.
 
 use crate::input::packing_file::{ParticleJson, ShapeJson};
-use crate::input::run_file::RunPlan;
+use crate::input::run_file::{RunPlan, start_kind_name};
 use crate::input::shape_file::edge_to_spec;
 use crate::input::sweep_file::PointValue;
-use densest_asc::{FineTune, Packing, Polish, Schedule, Stage, StartKind, StrainStep};
+use densest_asc::{FineTune, Packing, Polish, Schedule, Stage, StrainStep};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -131,16 +131,6 @@ fn brief(v: &Value) -> String {
         Value::Array(items) => format!("[{} items]", items.len()),
         Value::Object(map) => format!("{{{} keys}}", map.len()),
         other => other.to_string(),
-    }
-}
-
-/// The run-file name of a kind of start.
-fn start_kind_name(kind: StartKind) -> &'static str {
-    match kind {
-        StartKind::Random => "random",
-        StartKind::InvertedPairs => "inverted_pairs",
-        StartKind::InvertedLattice => "inverted_lattice",
-        StartKind::Alternate => "alternate",
     }
 }
 
