@@ -358,6 +358,25 @@ fn tip_planes(
     out
 }
 
+/// Every contact of every pair of the neighbourhood within `cutoff` (and
+/// not below `-below`), replacing `contacts`.
+fn near_contacts(
+    features: &Features,
+    near: &Neighbourhood,
+    cutoff: f64,
+    below: f64,
+    contacts: &mut Vec<(Pair, Contact)>,
+) {
+    contacts.clear();
+    let mut found = Vec::new();
+    near.for_each_pair(|i, j, pose| {
+        let pair = Pair::of(near, i, j, pose);
+        found.clear();
+        pair_contacts(features, &pair, cutoff, below, &mut found);
+        contacts.extend(found.iter().map(|&c| (pair, c)));
+    });
+}
+
 /// Collects the contacts of a pair whose signed distance lies in
 /// `[-below, cutoff]`.
 fn pair_contacts(features: &Features, pair: &Pair, cutoff: f64, below: f64, out: &mut Vec<Contact>) {
@@ -533,14 +552,7 @@ pub fn polish(
         // size rho: measured at about 1.5 rho²/R on jammed polygons.
         let margin = second_order(&features, radius) * rho * rho / radius;
         let near = Neighbourhood::new(&current, radius);
-        contacts.clear();
-        let mut found = Vec::new();
-        near.for_each_pair(|i, j, pose| {
-            let pair = Pair::of(&near, i, j, pose);
-            found.clear();
-            pair_contacts(&features, &pair, cutoff, below, &mut found);
-            contacts.extend(found.iter().map(|&c| (pair, c)));
-        });
+        near_contacts(&features, &near, cutoff, below, &mut contacts);
         let mut lp = Problem::new(OptimizationDirection::Minimize);
         let vars: Vec<_> = (0..layout.len())
             .map(|v| {
@@ -647,13 +659,7 @@ pub(crate) fn first_order_residual(shape: &Shape, packing: &Packing, contact_tol
     let near = Neighbourhood::new(&current, radius);
     let (cutoff, below) = (contact_tolerance * radius, 1e-9 * radius);
     let mut contacts = Vec::new();
-    let mut found = Vec::new();
-    near.for_each_pair(|i, j, pose| {
-        let pair = Pair::of(&near, i, j, pose);
-        found.clear();
-        pair_contacts(&features, &pair, cutoff, below, &mut found);
-        contacts.extend(found.iter().map(|&c| (pair, c)));
-    });
+    near_contacts(&features, &near, cutoff, below, &mut contacts);
     // The unknowns in units of the box: displacement R, rotation 1, strain 1/2.
     let scale = |v: usize| {
         if v >= layout.strain() {
