@@ -362,3 +362,18 @@ fn an_occupied_output_directory_is_refused_before_the_search() {
     // Refused before the search: nothing of a search's table was printed.
     assert!(out.stdout.is_empty(), "{}", String::from_utf8_lossy(&out.stdout));
 }
+
+#[test]
+fn every_record_passes_verify() {
+    let dir = root().join("runs/records");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let out = densest(&["verify", path.to_str().unwrap()]);
+            assert!(out.status.success(), "{}: {}", path.display(), String::from_utf8_lossy(&out.stdout));
+            checked += 1;
+        }
+    }
+    assert!(checked >= 11, "{checked} records");
+}
