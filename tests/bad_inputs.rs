@@ -57,4 +57,11 @@ fn bad_command_line_values_are_refused() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("shapes/no_such_file.toml: cannot read"));
     let out = densest(&["run", "shapes/pentagon.toml", "--basis", "0"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("basis must be at least 1"));
+    // Sizes that would exhaust memory or never end are refused at once.
+    let out = densest(&["run", "shapes/pentagon.toml", "--basis", "1000000000000"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("more than the limit of 10000"));
+    let out = densest(&["run", "shapes/pentagon.toml", "--seeds", "1000000000000"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("seeds = 1000000000000: at most 10000"));
 }

@@ -106,6 +106,13 @@ pub fn parse_list(text: &str) -> Result<Vec<f64>> {
     text.split(',').map(parse_number).collect()
 }
 
+/// Most particles per cell of a search (a cell of N particles needs memory
+/// and work that grow with N; the published searches use N ≤ 6).
+pub const MAX_BASIS: usize = 10_000;
+
+/// Most seeds of a search (or of a sweep point).
+pub const MAX_SEEDS: u64 = 10_000;
+
 /// Basis sizes: a count, a comma list of counts and inclusive ranges
 /// `A-B` (`4`, `1,2,4`, `1-8`, `1-3,6`), ascending; refuses 0, a repeated
 /// size and an empty range.
@@ -114,6 +121,9 @@ pub fn parse_sizes(text: &str) -> Result<Vec<usize>> {
         let n: usize = t.trim().parse().map_err(|_| anyhow!("basis {text:?}: {t:?} is not a count"))?;
         if n == 0 {
             bail!("basis {text:?}: each basis must be at least 1 particle");
+        }
+        if n > MAX_BASIS {
+            bail!("basis {text:?}: {n} particles per cell is more than the limit of {MAX_BASIS}");
         }
         Ok(n)
     };

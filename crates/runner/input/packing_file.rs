@@ -186,8 +186,31 @@ impl PackingJson {
         {
             bail!("{name}: shape.edges are not centred on the area centroid (off by {:.3e})", (p - q).norm());
         }
-        Ok((shape, Packing { lattice, frac, angle }))
+        let packing = Packing { lattice, frac, angle };
+        let images = images_within_reach(&packing, 2.0 * shape.circumradius());
+        if !(images <= MAX_IMAGES) {
+            bail!(
+                "{name}: lattice: the cell is nearly degenerate: about {images:.1e} periodic images lie within \
+                 two circumradii of a particle (at most {MAX_IMAGES:.0e}), so the particles must overlap their images"
+            );
+        }
+        Ok((shape, packing))
     }
+}
+
+/// Most periodic images within reach of a particle that a packing file may
+/// make the overlap checks visit (a dense packing has a few dozen).
+pub const MAX_IMAGES: f64 = 1e6;
+
+/// An upper bound on the number of lattice points within `reach` of the
+/// origin, from the reduced basis: rows of points lie at least the cell's
+/// smallest height apart, and points in a row at least that far too.
+fn images_within_reach(packing: &Packing, reach: f64) -> f64 {
+    let mut reduced = packing.clone();
+    reduced.reduce();
+    let longest = reduced.lattice.column(0).norm().max(reduced.lattice.column(1).norm());
+    let height = reduced.lattice.determinant().abs() / longest;
+    (2.0 * reach / height + 1.0).powi(2)
 }
 
 /// Reads a packing file.

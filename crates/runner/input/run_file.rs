@@ -9,7 +9,7 @@
 //! them, each size also starting from supercells of its divisors' best
 //! packings, so a larger size never ends below a smaller one.
 
-use crate::input::numbers::parse_sizes;
+use crate::input::numbers::{MAX_BASIS, MAX_SEEDS, parse_sizes};
 use crate::input::packing_file::read as read_packing;
 use crate::input::shape_file::{LoadedShape, line_of, load_shape, parse_sets, parse_shape};
 use crate::input::{Kind, exists, expect_kind, read_toml};
@@ -390,6 +390,12 @@ pub fn plan(path: &Path, sets: &[String], basis: Option<&str>, seeds: Option<u64
     }
     if plan.seeds == 0 {
         bail!("{}: seeds must be at least 1", path.display());
+    }
+    if plan.seeds > MAX_SEEDS {
+        bail!("{}: seeds = {}: at most {MAX_SEEDS}", path.display(), plan.seeds);
+    }
+    if let Some(&n) = plan.sizes.iter().find(|&&n| n > MAX_BASIS) {
+        bail!("{}: basis {n}: at most {MAX_BASIS} particles per cell", path.display());
     }
     Ok(plan)
 }

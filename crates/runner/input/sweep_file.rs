@@ -33,11 +33,7 @@ const SWEEPABLE: [&str; 4] = ["w", "k", "k_prime", "sides"];
 /// Most points one sweep may hold (a typo guard for ranges).
 pub const MAX_POINTS: usize = 10_000;
 
-/// Most seeds per point.
-pub const MAX_SEEDS: u64 = 10_000;
-
-/// Largest basis size a sweep may give.
-pub const MAX_BASIS: usize = 10_000;
+pub use crate::input::numbers::{MAX_BASIS, MAX_SEEDS};
 
 /// Most particles a point's seeds hold at once (seeds × basis): every seed
 /// keeps its own packing in memory while the seeds take turns.
