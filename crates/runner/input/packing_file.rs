@@ -188,7 +188,7 @@ impl PackingJson {
         }
         let packing = Packing { lattice, frac, angle };
         let images = images_within_reach(&packing, 2.0 * shape.circumradius());
-        if !(images <= MAX_IMAGES) {
+        if images.is_nan() || images > MAX_IMAGES {
             bail!(
                 "{name}: lattice: the cell is nearly degenerate: about {images:.1e} periodic images lie within \
                  two circumradii of a particle (at most {MAX_IMAGES:.0e}), so the particles must overlap their images"
