@@ -37,3 +37,32 @@ pub fn y_ticks(c: &mut Canvas, y0: f64, y1: f64, left: f64, to_px: impl Fn(f64) 
         );
     }
 }
+
+/// The outlines of plot panels spanning `left..right`, one per `(top, bottom)`.
+pub fn panel_frames(c: &mut Canvas, left: f64, right: f64, panels: &[(f64, f64)]) {
+    for &(t, b) in panels {
+        c.leaf(
+            "rect",
+            &[
+                ("x", &left),
+                ("y", &t),
+                ("width", &(right - left)),
+                ("height", &(b - t)),
+                ("fill", &"none"),
+                ("stroke", &"black"),
+            ],
+        );
+    }
+}
+
+/// Labelled ticks `(value, label)` under each panel bottom in `bottoms`
+/// (`to_px` maps a value to its pixel column).
+pub fn x_ticks(c: &mut Canvas, ticks: &[(f64, String)], to_px: impl Fn(f64) -> f64, bottoms: &[f64]) {
+    for (t, label) in ticks {
+        let x = format!("{:.2}", to_px(*t));
+        for &b in bottoms {
+            c.leaf("line", &[("x1", &x), ("y1", &b), ("x2", &x), ("y2", &(b + 5.0)), ("stroke", &"black")]);
+            c.text("text", &[("x", &x), ("y", &(b + 18.0)), ("text-anchor", &"middle")], label);
+        }
+    }
+}

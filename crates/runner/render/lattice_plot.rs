@@ -1,7 +1,7 @@
 //! The lattice sweep's plot, in the style of Ras, Schilling & Weigel
 //! (2011), Figs. 2 and 4: φ(X) above, the optimal orientation below.
 
-use crate::render::axes::{nice_ticks, trim, y_ticks};
+use crate::render::axes::{nice_ticks, panel_frames, trim, x_ticks, y_ticks};
 use crate::render::svg::Canvas;
 
 /// One point of the curve.
@@ -68,19 +68,7 @@ pub fn lattice_plot(plot: &LatticePlot) -> String {
         &[("x", &(0.5 * (left + right))), ("y", &22), ("text-anchor", &"middle"), ("font-size", &15)],
         &format!("{} on the {} lattice: densest φ(X), one body per site", plot.body, plot.lattice),
     );
-    for (t, b) in [(top1, bot1), (top2, bot2)] {
-        c.leaf(
-            "rect",
-            &[
-                ("x", &left),
-                ("y", &t),
-                ("width", &(right - left)),
-                ("height", &(b - t)),
-                ("fill", &"none"),
-                ("stroke", &"black"),
-            ],
-        );
-    }
+    panel_frames(&mut c, left, right, &[(top1, bot1), (top2, bot2)]);
     // X ticks.
     let ticks: Vec<(f64, String)> = if log_x {
         (x0.floor() as i64..=x1.ceil() as i64)
@@ -91,13 +79,7 @@ pub fn lattice_plot(plot: &LatticePlot) -> String {
     } else {
         nice_ticks(x0, x1).into_iter().map(|t| (t, trim(t))).collect()
     };
-    for (t, label) in &ticks {
-        let x = format!("{:.2}", sx(*t));
-        for (_, b) in [(top1, bot1), (top2, bot2)] {
-            c.leaf("line", &[("x1", &x), ("y1", &b), ("x2", &x), ("y2", &(b + 5.0)), ("stroke", &"black")]);
-            c.text("text", &[("x", &x), ("y", &(b + 18.0)), ("text-anchor", &"middle")], label);
-        }
-    }
+    x_ticks(&mut c, &ticks, sx, &[bot1, bot2]);
     c.text(
         "text",
         &[("x", &(0.5 * (left + right))), ("y", &(bot2 + 38.0)), ("text-anchor", &"middle")],

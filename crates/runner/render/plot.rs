@@ -1,7 +1,7 @@
 //! The sweep plot: found φ against a shape parameter beside the tabulated
 //! values, in the style of the paper's Figs. 7, 9, 15 and 18.
 
-use crate::render::axes::{nice_ticks, trim, y_ticks};
+use crate::render::axes::{nice_ticks, panel_frames, trim, x_ticks, y_ticks};
 use crate::render::svg::Canvas;
 
 /// Colours of the found-φ series, one per basis size.
@@ -61,26 +61,9 @@ pub fn sweep_plot(title: &str, x_label: &str, series: &[Series], tabulated: &[Ta
         &[("x", &(0.5 * (left + right))), ("y", &26), ("text-anchor", &"middle"), ("font-size", &16)],
         title,
     );
-    for (t, b) in [(top1, bot1), (top2, bot2)] {
-        c.leaf(
-            "rect",
-            &[
-                ("x", &left),
-                ("y", &t),
-                ("width", &(right - left)),
-                ("height", &(b - t)),
-                ("fill", &"none"),
-                ("stroke", &"black"),
-            ],
-        );
-    }
-    for t in nice_ticks(x0, x1) {
-        let x = format!("{:.2}", sx(t));
-        for b in [bot1, bot2] {
-            c.leaf("line", &[("x1", &x), ("y1", &b), ("x2", &x), ("y2", &(b + 5.0)), ("stroke", &"black")]);
-            c.text("text", &[("x", &x), ("y", &(b + 18.0)), ("text-anchor", &"middle")], &trim(t));
-        }
-    }
+    panel_frames(&mut c, left, right, &[(top1, bot1), (top2, bot2)]);
+    let ticks: Vec<(f64, String)> = nice_ticks(x0, x1).into_iter().map(|t| (t, trim(t))).collect();
+    x_ticks(&mut c, &ticks, sx, &[bot1, bot2]);
     c.text(
         "text",
         &[
