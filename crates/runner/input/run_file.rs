@@ -14,7 +14,6 @@ use crate::input::numbers::{MAX_BASIS, MAX_SEEDS, parse_sizes};
 use crate::input::packing_file::read as read_packing;
 use crate::input::shape_file::{LoadedShape, line_of, load_shape, parse_sets, parse_shape};
 use crate::input::{Kind, exists, expect_kind, read_toml};
-use crate::reference;
 use anyhow::{Result, anyhow, bail};
 use densest_asc::{FineTune, Packing, Polish, Schedule, Stage, StartKind, StrainStep};
 use serde::Deserialize;
@@ -328,7 +327,10 @@ pub fn parse_run(path: &Path, text: &str, sets: &[(String, f64)]) -> Result<RunP
         bail!("{name}: start_density = {start_density}: must be in (0, 1)");
     }
     Ok(RunPlan {
-        reference: run.reference.clone().or_else(|| shape.reference.clone()),
+        // A run file's reference names the parameters it sets; parameters
+        // set on top of those take the shape's (found by the new values).
+        reference: if sets.is_empty() { run.reference.clone() } else { None }
+            .or_else(|| shape.reference.clone()),
         shape,
         basis: sizes[0],
         sizes,
@@ -378,10 +380,6 @@ pub fn plan(path: &Path, sets: &[String], basis: Option<&str>, seeds: Option<u64
     let sets = parse_sets(sets)?;
     let (kind, text) = read_toml(path)?;
     let mut plan = plan_from_text(path, kind, &text, &sets)?;
-    if !sets.is_empty() {
-        // The file's reference belongs to its own parameters, not the overridden ones.
-        plan.reference = reference::lookup(&plan.shape.family, &plan.shape.params)?.map(|e| e.id);
-    }
     if let Some(b) = basis {
         plan.sizes = with_divisors(&parse_sizes(b).map_err(|e| anyhow!("--basis: {e}"))?);
         plan.basis = plan.sizes[0];
@@ -542,5 +540,29 @@ mod tests {
         let plan = plan_for_shape(&path, &text, &[]).unwrap();
         assert_eq!(plan.sizes, [1, 2, 3, 4, 5, 6]);
         assert_eq!(plan.basis, 1);
+    }
+
+    #[test]
+    fn the_reference_follows_the_parameters_that_were_set() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("runs/test.toml");
+        let reference = |text: &str, sets: &[(String, f64)]| {
+            let text = format!("shape = \"../shapes/concave_curved_triangle.toml\"\n{text}");
+            parse_run(&path, &text, sets).unwrap().reference
+        };
+        let kp = |v: f64| vec![("k_prime".to_string(), v)];
+        // The shape file names the k' = 1/20 entry; a run file or --set that
+        // changes k' takes the entry of the new value.
+        assert_eq!(reference("", &[]).as_deref(), Some("ajt-fig17-concave-curvedtri-kp1/20"));
+        assert_eq!(
+            reference("set = { k_prime = 0.27 }", &[]).as_deref(),
+            Some("ajt-fig17-concave-curvedtri-kp27/100")
+        );
+        assert_eq!(reference("", &kp(0.45)).as_deref(), Some("ajt-fig17-concave-curvedtri-kp9/20"));
+        assert_eq!(reference("", &kp(0.3)), None);
+        // A run file's own reference holds for the parameters it sets, not
+        // for ones set on top.
+        let own = "set = { k_prime = 0.27 }\nreference = \"ajt-fig17-concave-curvedtri-kp27/100\"";
+        assert_eq!(reference(own, &[]).as_deref(), Some("ajt-fig17-concave-curvedtri-kp27/100"));
+        assert_eq!(reference(own, &kp(0.45)).as_deref(), Some("ajt-fig17-concave-curvedtri-kp9/20"));
     }
 }

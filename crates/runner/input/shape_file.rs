@@ -496,7 +496,14 @@ pub fn shape_from_file(
         Some(n) => shape.with_label(n.clone()),
         None => shape,
     };
-    Ok(LoadedShape { shape, family, params, reference: file.reference.clone(), source: file.source.clone() })
+    // The file's reference belongs to its own parameters: a shape whose
+    // parameters were set takes the tabulated entry of the new ones.
+    let reference = if sets.is_empty() {
+        file.reference.clone()
+    } else {
+        crate::reference::lookup(&family, &params)?.map(|e| e.id)
+    };
+    Ok(LoadedShape { shape, family, params, reference, source: file.source.clone() })
 }
 
 fn custom_shape(file: &ShapeFile, text: &str, name: &str) -> Result<Shape> {
