@@ -1,23 +1,29 @@
 #!/usr/bin/env bash
 # Regenerates runs/records: runs every records sweep (resuming one that was
-# cut short), then gathers their CSVs into records.csv. From anywhere:
+# cut short), then gathers their CSVs into records.csv (and its table into
+# README.md) and writes tests/check_records.toml. From anywhere:
 #   bash runs/records/regenerate.sh
 # DENSEST=path/to/densest uses that binary instead of building one;
-# SWEEPS="polygons fat_crosses" runs (and gathers) only those sweeps.
+# SWEEPS="polygons fat_crosses" runs only those sweeps (records.csv still
+# gathers every sweep that has a sweep.csv).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 if [ -z "${DENSEST:-}" ]; then
   cargo build --release --quiet
   DENSEST=target/release/densest
 fi
-SWEEPS=${SWEEPS:-"polygons fat_crosses curved_triangles concave_triangles moons"}
-for name in $SWEEPS; do
+ALL="polygons fat_crosses curved_triangles concave_triangles moons"
+for name in ${SWEEPS:-$ALL}; do
   "$DENSEST" sweep "runs/records/$name.toml" --out "runs/records/$name"
+done
+GATHERED=""
+for name in $ALL; do
+  if [ -f "runs/records/$name/sweep.csv" ]; then GATHERED="$GATHERED $name"; fi
 done
 # records.csv: every sweep's rows under one header, packing paths from here.
 out=runs/records/records.csv.tmp
 first=1
-for name in $SWEEPS; do
+for name in $GATHERED; do
   csv="runs/records/$name/sweep.csv"
   if [ $first = 1 ]; then
     head -n 1 "$csv" > "$out"
@@ -30,6 +36,7 @@ for name in $SWEEPS; do
 done
 mv "$out" runs/records/records.csv
 echo "wrote runs/records/records.csv ($(($(wc -l < runs/records/records.csv) - 1)) records)"
+python3 runs/records/table.py
 # check.toml: every record as a `densest check` case that must reach it
 # again (found φ at least the record's, to the CSV's 12 decimals; a record
 # below its published value must stay within 5e-7 of it).
@@ -39,7 +46,7 @@ cases=tests/check_records.toml.tmp
   echo "# Written by runs/records/regenerate.sh from records.csv: every record as a"
   echo "# \`densest check\` case, run at its basis size N (with N's divisors, which"
   echo "# reproduces the N = 1…6 search's packing at N)."
-  for name in $SWEEPS; do
+  for name in $GATHERED; do
     shape=$(sed -n 's/^shape = "\.\.\/\.\.\/\(.*\)"$/\1/p' "runs/records/$name.toml")
     if [ -z "$shape" ]; then
       # A sweep over a run file: its shape file, from the repository root.
