@@ -35,6 +35,7 @@ const FILES: [(&str, &str); 20] = [
     ("runs/crescent_table4_N2.toml", include_str!("../../runs/crescent_table4_N2.toml")),
     ("runs/crescent_k-0.8_N2.toml", include_str!("../../runs/crescent_k-0.8_N2.toml")),
     ("runs/spiked_kp0.05_N2.toml", include_str!("../../runs/spiked_kp0.05_N2.toml")),
+    ("runs/records/moons_base.toml", include_str!("../../runs/records/moons_base.toml")),
     ("shapes/pentagon.toml", include_str!("../../shapes/pentagon.toml")),
     ("shapes/octagon.toml", include_str!("../../shapes/octagon.toml")),
     ("shapes/fat_cross.toml", include_str!("../../shapes/fat_cross.toml")),

@@ -50,8 +50,8 @@ cases=tests/check_records.toml.tmp
     shape=$(sed -n 's/^shape = "\.\.\/\.\.\/\(.*\)"$/\1/p' "runs/records/$name.toml")
     if [ -z "$shape" ]; then
       # A sweep over a run file: its shape file, from the repository root.
-      run=$(sed -n 's/^run = "\.\.\/\(.*\)"$/runs\/\1/p' "runs/records/$name.toml")
-      shape="$run"
+      run=$(sed -n 's/^run = "\(.*\)"$/\1/p' "runs/records/$name.toml")
+      shape=$(realpath -m --relative-to=. "runs/records/$run")
     fi
     tail -n +2 "runs/records/$name/sweep.csv" | awk -F, -v sweep="$name" -v shape="$shape" -v quick=" $QUICK " '
       {
