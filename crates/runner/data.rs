@@ -21,7 +21,7 @@ pub const CHECK_CASES_VAR: &str = "DENSEST_CHECK_CASES";
 pub const BUILTIN_ROOT: &str = "(built-in)";
 
 /// The repository files compiled in, by their path from the repository root.
-const FILES: [(&str, &str); 20] = [
+const FILES: [(&str, &str); 21] = [
     ("tests/seed_tables.toml", include_str!("../../tests/seed_tables.toml")),
     ("tests/billiards_best_known.toml", include_str!("../../tests/billiards_best_known.toml")),
     ("tests/check.toml", include_str!("../../tests/check.toml")),
