@@ -34,8 +34,8 @@ fn set_overrides_the_parameter() {
 
 #[test]
 fn overlap_answers_per_pose_and_benchmarks() {
-    let dir = std::env::temp_dir().join(format!("densest-poses-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = tempfile::Builder::new().prefix("densest-poses-").tempdir().unwrap();
+    let dir = tmp.path();
     let poses = dir.join("poses.txt");
     // Octagon apothem cos(π/8): face-to-face at distance 2·apothem after a π/8 turn of both...
     // here: pentagons far apart, overlapping at the same spot, and a near touch.

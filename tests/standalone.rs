@@ -7,12 +7,9 @@ use std::process::{Command, Stdio};
 use std::time::Duration;
 
 /// A fresh directory under the system's temporary directory (outside the
-/// source tree).
-fn fresh_temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("densest-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// source tree), deleted when dropped.
+fn fresh_temp(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("densest-{name}-")).tempdir().unwrap()
 }
 
 /// Starts a long `densest` command, sends it `signal` after `after`, and
@@ -33,7 +30,8 @@ fn stop_with(signal: &str, args: &[&str], after: Duration) -> Option<i32> {
 
 #[test]
 fn sigterm_stops_a_run_and_still_writes_the_best_packing() {
-    let dir = fresh_temp("sigterm");
+    let tmp = fresh_temp("sigterm");
+    let dir = tmp.path();
     let out = dir.join("out");
     let args = ["run", "runs/crescent_k-0.5_N2.toml", "--out", out.to_str().unwrap()];
     assert_eq!(stop_with("-TERM", &args, Duration::from_secs(2)), Some(143), "SIGTERM exits with 143");
@@ -46,7 +44,8 @@ fn sigterm_stops_a_run_and_still_writes_the_best_packing() {
 
 #[test]
 fn sigterm_stops_billiards_and_reports_the_state_so_far() {
-    let dir = fresh_temp("billiards-sigterm");
+    let tmp = fresh_temp("billiards-sigterm");
+    let dir = tmp.path();
     let out = dir.join("out");
     let args = [
         "billiards",
@@ -73,7 +72,8 @@ fn sigterm_stops_billiards_and_reports_the_state_so_far() {
 /// process ends as killed by SIGPIPE, with no panic message.
 #[test]
 fn a_closed_stdout_ends_quietly() {
-    let dir = fresh_temp("pipe");
+    let tmp = fresh_temp("pipe");
+    let dir = tmp.path();
     let out = dir.join("out");
     let mut child = Command::new(env!("CARGO_BIN_EXE_densest"))
         .args(["run", "shapes/pentagon.toml", "--seeds", "1", "--out", out.to_str().unwrap()])
@@ -95,7 +95,8 @@ fn a_closed_stdout_ends_quietly() {
 /// checks itself with its built-in cases and runs a shape file given there.
 #[test]
 fn an_installed_binary_needs_no_source_tree() {
-    let dir = fresh_temp("installed");
+    let tmp = fresh_temp("installed");
+    let dir = tmp.path();
     let bin = dir.join("bin/densest");
     std::fs::create_dir_all(bin.parent().unwrap()).unwrap();
     std::fs::copy(env!("CARGO_BIN_EXE_densest"), &bin).unwrap();
@@ -119,7 +120,8 @@ fn an_installed_binary_needs_no_source_tree() {
 
 #[test]
 fn data_files_can_be_replaced_at_run_time() {
-    let dir = fresh_temp("data");
+    let tmp = fresh_temp("data");
+    let dir = tmp.path();
     let cases = dir.join("cases.toml");
     std::fs::write(
         &cases,
@@ -153,7 +155,8 @@ fn data_files_can_be_replaced_at_run_time() {
 
 #[test]
 fn sigint_stops_a_lattice_sweep_and_writes_the_points_so_far() {
-    let dir = fresh_temp("lattice-sigint");
+    let tmp = fresh_temp("lattice-sigint");
+    let dir = tmp.path();
     let out = dir.join("out");
     let args = [
         "lattice",
@@ -175,7 +178,8 @@ fn sigint_stops_a_lattice_sweep_and_writes_the_points_so_far() {
 
 #[test]
 fn sigterm_stops_a_sweep_leaving_the_cut_point_unfinished() {
-    let dir = fresh_temp("sweep-sigterm");
+    let tmp = fresh_temp("sweep-sigterm");
+    let dir = tmp.path();
     let out = dir.join("out");
     let args = ["sweep", "runs/sweep_table4_moons.toml", "--out", out.to_str().unwrap()];
     assert_eq!(stop_with("-TERM", &args, Duration::from_secs(2)), Some(143));

@@ -172,9 +172,9 @@ fn read_as_the_commands_do(path: &Path, text: &str) -> Result<(), String> {
         Kind::Sweep => sweep_file::parse_sweep(path, text).map(drop).map_err(fail),
         Kind::Billiards => {
             // The billiards reader takes a file: the text is written to one.
-            let dir = std::env::temp_dir().join(format!("densest-fuzz-{}", std::process::id()));
-            std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-            let file = dir.join(path.file_name().expect("a file name"));
+            let dir =
+                tempfile::Builder::new().prefix("densest-fuzz-").tempdir().map_err(|e| e.to_string())?;
+            let file = dir.path().join(path.file_name().expect("a file name"));
             std::fs::write(&file, text).map_err(|e| e.to_string())?;
             let read = billiards_file::plan(Some(&file), &Default::default(), false).map(drop).map_err(fail);
             read.map_err(|m| m.replace(&file.display().to_string(), &path.display().to_string()))
