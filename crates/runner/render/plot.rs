@@ -175,34 +175,124 @@ pub fn sweep_plot(title: &str, x_label: &str, series: &[Series], tabulated: &[Ta
                 );
             }
         }
-        let ly = top1 + 18.0 + 18.0 * i as f64;
-        c.leaf("circle", &[("cx", &(right - 240.0)), ("cy", &ly), ("r", &4), ("fill", &colour)]);
-        c.text("text", &[("x", &(right - 230.0)), ("y", &(ly + 4.0))], &format!("found, {}", series.label));
     }
-    let ly = top1 + 18.0 + 18.0 * series.len() as f64;
+    // The legend, in the corner of the φ panel that hides the fewest marks.
+    let independent = tabulated.iter().any(|t| t.independent.is_some());
+    let rows = series.len() + 1 + usize::from(independent);
+    let size = (250.0, 18.0 * rows as f64 + 10.0);
+    let mut marks: Vec<(f64, f64)> = Vec::new();
+    for series in series {
+        let mut pts: Vec<(f64, f64)> = series.points.iter().map(|p| (sx(p.0), sy(p.1))).collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        marks.extend(pts.windows(2).flat_map(|ab| {
+            (0..8).map(move |k| {
+                let t = k as f64 / 8.0;
+                (ab[0].0 + t * (ab[1].0 - ab[0].0), ab[0].1 + t * (ab[1].1 - ab[0].1))
+            })
+        }));
+        marks.extend(pts.last());
+    }
+    marks.extend(tabulated.iter().map(|t| (sx(t.x), sy(t.phi))));
+    let (bx, by) = legend_corner(&marks, (left, right, top1, bot1), size);
     c.leaf(
         "rect",
         &[
-            ("x", &(right - 244.5)),
-            ("y", &(ly - 4.5)),
+            ("x", &format!("{bx:.1}")),
+            ("y", &format!("{by:.1}")),
+            ("width", &size.0),
+            ("height", &format!("{:.1}", size.1)),
+            ("fill", &"white"),
+            ("fill-opacity", &0.85),
+            ("stroke", &"#ccc"),
+        ],
+    );
+    let (mx, tx) = (bx + 14.0, bx + 24.0);
+    let row_y = |i: usize| by + 14.0 + 18.0 * i as f64;
+    for (i, series) in series.iter().enumerate() {
+        let colour = SERIES_COLOURS[i % SERIES_COLOURS.len()];
+        let ly = row_y(i);
+        c.leaf(
+            "circle",
+            &[("cx", &format!("{mx:.1}")), ("cy", &format!("{ly:.1}")), ("r", &4), ("fill", &colour)],
+        );
+        c.text(
+            "text",
+            &[("x", &format!("{tx:.1}")), ("y", &format!("{:.1}", ly + 4.0))],
+            &format!("found, {}", series.label),
+        );
+    }
+    let ly = row_y(series.len());
+    c.leaf(
+        "rect",
+        &[
+            ("x", &format!("{:.1}", mx - 4.5)),
+            ("y", &format!("{:.1}", ly - 4.5)),
             ("width", &9),
             ("height", &9),
             ("fill", &"none"),
             ("stroke", &"black"),
         ],
     );
-    c.text("text", &[("x", &(right - 230.0)), ("y", &(ly + 4.0))], "tabulated (grey: flagged)");
-    if tabulated.iter().any(|t| t.independent.is_some()) {
-        let ly = ly + 18.0;
+    c.text(
+        "text",
+        &[("x", &format!("{tx:.1}")), ("y", &format!("{:.1}", ly + 4.0))],
+        "tabulated (grey: flagged)",
+    );
+    if independent {
+        let ly = row_y(series.len() + 1);
         c.leaf(
             "path",
             &[
-                ("d", &format!("M{:.1},{ly}h10M{:.1},{:.1}v10", right - 245.0, right - 240.0, ly - 5.0)),
+                ("d", &format!("M{:.1},{ly:.1}h10M{mx:.1},{:.1}v10", mx - 5.0, ly - 5.0)),
                 ("stroke", &"#2a7d2a"),
                 ("stroke-width", &1.4),
             ],
         );
-        c.text("text", &[("x", &(right - 230.0)), ("y", &(ly + 4.0))], "independent check (seed tables)");
+        c.text(
+            "text",
+            &[("x", &format!("{tx:.1}")), ("y", &format!("{:.1}", ly + 4.0))],
+            "independent check (seed tables)",
+        );
     }
     c.finish()
+}
+
+/// The top-left corner of a legend box of `size` inside the panel
+/// `(left, right, top, bottom)`: of the panel's four corners (top right
+/// first), the one whose box covers the fewest of `marks` (screen points).
+fn legend_corner(
+    marks: &[(f64, f64)],
+    (left, right, top, bottom): (f64, f64, f64, f64),
+    size: (f64, f64),
+) -> (f64, f64) {
+    let (w, h) = size;
+    let corners = [
+        (right - w - 6.0, top + 6.0),
+        (left + 6.0, top + 6.0),
+        (right - w - 6.0, bottom - h - 6.0),
+        (left + 6.0, bottom - h - 6.0),
+    ];
+    let covered = |&(x, y): &(f64, f64)| {
+        marks.iter().filter(|m| (x..=x + w).contains(&m.0) && (y..=y + h).contains(&m.1)).count()
+    };
+    corners.into_iter().min_by_key(covered).expect("four corners")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_legend_goes_to_the_emptiest_corner() {
+        let panel = (0.0, 100.0, 0.0, 100.0);
+        let size = (30.0, 20.0);
+        // Nothing plotted: the top right.
+        assert_eq!(legend_corner(&[], panel, size), (64.0, 6.0));
+        // Marks in the top right: the top left.
+        let top_right = [(80.0, 10.0), (90.0, 15.0)];
+        assert_eq!(legend_corner(&top_right, panel, size), (6.0, 6.0));
+        // Marks along the top: a bottom corner.
+        let top = [(10.0, 10.0), (80.0, 10.0)];
+        assert_eq!(legend_corner(&top, panel, size), (64.0, 74.0));
+    }
 }
