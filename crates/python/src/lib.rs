@@ -5,9 +5,17 @@
 //! predicate. The Python half (`python/densest/`) wraps it in `Shape` and
 //! `Packing` with numpy arrays, JSON, GSD and SVG.
 //!
+//! `billiards` (densest-billiards) and `lattice` (densest-lattice) do the
+//! same for `densest billiards` and `densest lattice`; `watch` runs their
+//! work on rayon's threads while the calling thread serves the callback.
+//!
 //! Packings cross the boundary as the packing-file JSON text (docs/FILES.md);
 //! the small writer here mirrors the runner's `PackingJson::new` field for
 //! field (the runner is a binary, not a library).
+
+mod billiards;
+mod lattice;
+mod watch;
 
 use densest_asc::{
     Control, Neighbourhood, Observer, Packing, Progress, Schedule, SeedSearch, StructureTolerances,
@@ -486,5 +494,7 @@ fn _densest(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(packing_structure, m)?)?;
     m.add_function(wrap_pyfunction!(overlapping_pairs, m)?)?;
+    billiards::register(m)?;
+    lattice::register(m)?;
     Ok(())
 }
