@@ -207,3 +207,229 @@ def test_ovito_imports_the_crescent_and_a_billiards_packing(tmp_path):
         assert numpy.allclose(cell[:2, 0], [lx, 0], atol=1e-6) and numpy.allclose(cell[:2, 1], [xy * ly, ly], atol=1e-6)
         types = data.particles.particle_types.types
         assert len(types) == 1 and types[0].shape is not None
+
+
+# ---- densest.billiards and densest.lattice
+
+def without_times(value):
+    """A result's JSON without its run times (and the paths of files the command wrote)."""
+    if isinstance(value, dict):
+        return {k: without_times(v) for k, v in value.items() if k not in ("elapsed_s", "csv", "svg")}
+    if isinstance(value, list):
+        return [without_times(v) for v in value]
+    return value
+
+
+def best_known(container, n):
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        import tomli as tomllib
+    table = tomllib.loads((ROOT / "tests/billiards_best_known.toml").read_text())
+    return next(e["phi"] for e in table[container] if e["n"] == n)
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 5, 6])
+def test_billiards_finds_the_best_known_packings_of_few_disks_in_the_square(n):
+    b = densest.billiards("square", n=n)
+    assert abs(b.phi - best_known("square", n)) < 1e-9, (n, b.phi)
+    assert b.n == n and b.positions.shape == (n, 2) and b.radii.shape == (n,)
+    # φ is the disks' area over the unit square's.
+    assert abs(n * math.pi * b.radius**2 - b.phi) < 1e-12
+    assert b.certified is True and b.confidence["seeds"] == 16
+    # Centres inside the square by at least a radius (touching to rounding).
+    assert numpy.all(b.positions >= b.radii[:, None] - 1e-12)
+    assert numpy.all(b.positions <= 1 - b.radii[:, None] + 1e-12)
+
+
+def test_billiards_is_the_command_s_billiards_and_convert_reads_its_json(tmp_path):
+    binary = densest_binary()
+    gsd_hoomd = pytest.importorskip("gsd.hoomd")
+    args = ["--container", "torus", "--aspect", "0.8", "--n", "40", "--seeds", "3", "--seed", "5"]
+    out = subprocess.run([binary, "billiards", *args, "--json"], capture_output=True, text=True, check=True)
+    cli = json.loads(out.stdout)
+    py = densest.billiards("torus", aspect=0.8, n=40, seeds=3, first_seed=5)
+    assert without_times(json.loads(py.to_json())) == without_times(cli)
+    assert py.phi == cli["best"]["phi"] and py.seed == cli["best"]["seed"]
+    assert list(json.loads(py.to_json())) == list(cli), "the keys in the command's order"
+    # `densest convert` takes the Python result's JSON; its GSD is the Python GSD.
+    (tmp_path / "py.json").write_text(py.to_json())
+    subprocess.run([binary, "convert", str(tmp_path / "py.json"), "--gsd", str(tmp_path / "cli.gsd")],
+                   check=True, capture_output=True)
+    py.to_gsd(tmp_path / "py.gsd")
+    with gsd_hoomd.open(str(tmp_path / "cli.gsd")) as a, gsd_hoomd.open(str(tmp_path / "py.gsd")) as b:
+        fa, fb = a[0], b[0]
+    assert numpy.array_equal(fa.configuration.box, fb.configuration.box)
+    assert numpy.array_equal(fa.particles.position, fb.particles.position)
+    assert numpy.array_equal(fa.particles.diameter, fb.particles.diameter)
+    assert fa.particles.type_shapes == fb.particles.type_shapes
+    for key in ("densest/scale", "densest/position_f64", "densest/container_origin", "densest/phi"):
+        assert numpy.array_equal(fa.log[key], fb.log[key]), key
+    assert densest.Billiards.from_json(py.to_json()).phi == py.phi
+
+
+def test_billiards_gsd_has_float32_disks_that_do_not_overlap(tmp_path):
+    gsd_hoomd = pytest.importorskip("gsd.hoomd")
+    b = densest.billiards("torus", n=300, seeds=1)
+    path = tmp_path / "torus.gsd"
+    b.to_gsd(path)
+    with gsd_hoomd.open(str(path)) as traj:
+        frame = traj[0]
+    lx, ly, lz, xy = (float(v) for v in frame.configuration.box[:4])
+    assert lz == 0 and xy == 0 and frame.particles.N == 300
+    scale = float(frame.log["densest/scale"][0])
+    assert abs(lx - scale) < 1e-6 and abs(ly - scale) < 1e-6, "the unit torus, scaled"
+    # Every pair of float32 disks, minimum image, in f64: apart by the sum of radii.
+    p = frame.particles.position[:, :2].astype(float)
+    r = 0.5 * frame.particles.diameter.astype(float)
+    d = p[:, None, :] - p[None, :, :]
+    d[..., 0] -= lx * numpy.round(d[..., 0] / lx)
+    d[..., 1] -= ly * numpy.round(d[..., 1] / ly)
+    dist = numpy.hypot(d[..., 0], d[..., 1])
+    reach = r[:, None] + r[None, :] - 1e-9 * r.max()
+    numpy.fill_diagonal(dist, numpy.inf)
+    assert numpy.all(dist >= reach), "float32 disks overlap"
+    # φ of the float32 values: the exact one over the scale squared.
+    assert abs(numpy.sum(math.pi * r**2) / (lx * ly) - b.phi / scale**2) < 1e-5
+
+
+def test_freud_hexatic_on_a_python_billiards_gsd_gives_its_psi6_and_crystalline_fraction(tmp_path):
+    freud = pytest.importorskip("freud")
+    gsd_hoomd = pytest.importorskip("gsd.hoomd")
+    b = densest.billiards("torus", n=400, seeds=1, first_seed=2)
+    path = tmp_path / "torus.gsd"
+    b.to_gsd(path)
+    with gsd_hoomd.open(str(path)) as traj:
+        frame = traj[0]
+    definition = b.grain_definition
+    box = freud.box.Box.from_box(frame.configuration.box, dimensions=2)
+    points = frame.particles.position
+    scale = float(frame.log["densest/scale"][0])
+    r_max = definition["neighbour_cutoff"] * 2 * b.radius * scale
+    nlist = freud.locality.AABBQuery(box, points).query(
+        points, {"r_max": r_max, "exclude_ii": True}).toNeighborList()
+    hexatic = freud.order.Hexatic(k=6)
+    hexatic.compute((box, points), neighbors=nlist)
+    assert numpy.allclose(numpy.abs(hexatic.particle_order), numpy.abs(b.psi6), atol=1e-4)
+    crystalline = (nlist.neighbor_counts >= definition["min_neighbours"]) & (
+        numpy.abs(hexatic.particle_order) > definition["psi6_threshold"])
+    assert numpy.array_equal(crystalline, b.crystalline)
+    assert crystalline.mean() == pytest.approx(b.crystalline_fraction, abs=1e-12)
+    assert 0 < b.crystalline_fraction < 1
+
+
+def test_billiards_progress_reaches_the_callback_and_false_stops_every_seed():
+    calls = []
+
+    def progress(info):
+        calls.append(info)
+        return False
+
+    b = densest.billiards("torus", n=1000, seeds=2, progress=progress)
+    assert calls and {"seed", "phi", "collisions", "seeds"} <= set(calls[0])
+    assert b.interrupted and json.loads(b.to_json())["interrupted"] is True
+    assert b._data["best"]["stop"] == "observer"
+
+
+def test_billiards_refuses_bad_options():
+    with pytest.raises(ValueError, match="unknown container"):
+        densest.billiards("pentagon", n=3)
+    with pytest.raises(ValueError, match="aspect"):
+        densest.billiards("square", n=3, aspect=2.0)
+    with pytest.raises(ValueError, match="rate"):
+        densest.billiards("square", n=3, rate=-1.0)
+
+
+@pytest.mark.parametrize("body, lattice, phi", [
+    ("ellipse", "hexagonal", math.pi / math.sqrt(12)),  # X = 1: disks on the triangular lattice
+    ("rectangle", "square", 1.0),  # X = 1: squares tile the square lattice
+    ("spheroid", "fcc", math.pi / math.sqrt(18)),  # X = 1: spheres on the fcc lattice
+    ("spheroid", "sc", math.pi / 6),
+])
+def test_lattice_gives_the_known_densities_of_disks_squares_and_spheres(body, lattice, phi):
+    p = densest.lattice(body, lattice, aspect=1)
+    assert abs(p.phi - phi) < 1e-12, p.phi
+
+
+def test_lattice_is_the_command_s_lattice():
+    binary = densest_binary()
+    for args, kwargs in (
+        (["--shape", "ellipse", "--lattice", "hexagonal", "--aspect", "2.5"],
+         dict(shape="ellipse", lattice="hexagonal", aspect=2.5)),
+        (["--shape", "spheroid", "--lattice", "bcc", "--aspect", "1/3"],
+         dict(shape="spheroid", lattice="bcc", aspect="1/3")),
+        (["--shape", "shapes/octagon.toml", "--lattice", "square"],
+         dict(shape="shapes/octagon.toml", lattice="square")),
+        (["--shape", "rectangle", "--lattice", "hexagonal", "--aspect-range", "1:3:41", "--out", "target/pytest-lattice"],
+         dict(shape="rectangle", lattice="hexagonal", aspect_range=(1, 3, 41))),
+    ):
+        out = subprocess.run([binary, "lattice", *args, "--json"], cwd=ROOT, capture_output=True, text=True,
+                             check=True)
+        cwd = os.getcwd()
+        os.chdir(ROOT)
+        try:
+            py = densest.lattice(**kwargs)
+        finally:
+            os.chdir(cwd)
+        assert without_times(json.loads(py.to_json())) == without_times(json.loads(out.stdout)), args
+
+
+def test_a_shape_on_a_lattice_is_a_packing_densest_verify_accepts(tmp_path):
+    octagon = densest.Shape.from_file(ROOT / "shapes/octagon.toml")
+    p = densest.lattice(octagon, "hexagonal")
+    assert p.aspect is None and p.lattice.shape == (2, 2)
+    packing = p.packing()
+    assert abs(packing.phi - p.phi) < 1e-14 and packing.overlapping_pairs() == 0
+    # Scaled by a hair more, the octagons overlap: the scale is the largest.
+    (a, b) = p.lattice / (1 + 1e-9)
+    tighter = densest.Packing({**packing._data, "lattice": [list(a), list(b)]}, octagon)
+    assert tighter.overlapping_pairs() > 0
+    assert len(p.contacts) >= 2 and "<svg" in p._repr_svg_()
+    binary = densest_binary()
+    (tmp_path / "octagon.json").write_text(packing.to_json())
+    out = subprocess.run([binary, "verify", str(tmp_path / "octagon.json"), "--json"], capture_output=True,
+                         text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert json.loads(out.stdout)["ok"] is True
+
+
+def test_a_lattice_sweep_refines_its_extrema():
+    curve = densest.lattice("rectangle", "square", aspect_range="1:4:31")
+    assert len(curve.aspects) == 31 and curve.aspects[0] == 1 and curve.aspects[-1] == 4
+    maxima = [p for p in curve.singular if p.kind == "max"]
+    # Rectangles of sides X and 1 tile the square lattice at X = 2 and 3.
+    assert any(abs(p.aspect - 2) < 1e-6 and abs(p.phi - 1) < 1e-6 for p in maxima), maxima
+    assert curve.best.phi >= curve.phi.max()
+    assert "<svg" in curve._repr_svg_()
+
+
+def test_a_lattice_sweep_reports_progress_and_stops_on_false():
+    calls = []
+
+    def progress(info):
+        calls.append(info)
+        return False
+
+    with pytest.raises(KeyboardInterrupt):
+        densest.lattice("spheroid", "fcc", aspect_range=(0.01, 100, 20000), progress=progress)
+    assert calls and calls[0]["total"] == 20000 and 0 < calls[0]["done"] < 20000
+
+
+def test_the_gil_is_released_while_billiards_and_a_lattice_sweep_run():
+    import threading
+    import time
+
+    for work in (lambda: densest.billiards("torus", n=200, seeds=1),
+                 lambda: densest.lattice("spheroid", "fcc", aspect_range=(0.1, 10, 100))):
+        thread = threading.Thread(target=work)
+        start = time.monotonic()
+        thread.start()
+        naps = 0
+        while thread.is_alive():
+            time.sleep(0.001)
+            naps += 1
+        thread.join()
+        elapsed = time.monotonic() - start
+        # Holding the GIL, the call would keep this thread from waking until it returned.
+        assert elapsed < 0.05 or naps > 20, (naps, elapsed)
+        assert elapsed > 0.05, "too quick to tell"
