@@ -13,15 +13,58 @@
 pub mod billiards_file;
 #[cfg(test)]
 mod fuzz;
-pub mod gsd_frame;
 pub mod numbers;
-pub mod packing_file;
 pub mod run_file;
-pub mod shape_file;
 pub mod sweep_file;
+
+pub use densest::formats::gsd_frame;
 
 use anyhow::{Result, anyhow, bail};
 use std::path::Path;
+
+/// Shape files ([`densest::formats::shape_file`]), read from the disk or
+/// the built-in copies.
+pub mod shape_file {
+    pub use densest::formats::shape_file::*;
+
+    use anyhow::{Context, Result};
+    use std::path::Path;
+
+    /// Reads and builds a shape file, applying `--set` overrides.
+    pub fn load_shape(path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
+        let text = crate::input::read_text(path)
+            .with_context(|| format!("{}: cannot read the shape file", path.display()))?;
+        parse_shape(&text, path, sets)
+    }
+}
+
+/// Packing files ([`densest::formats::packing_json`]), read from the disk,
+/// the built-in copies or a GSD file.
+pub mod packing_file {
+    pub use densest::formats::packing_json::*;
+
+    use super::gsd_frame::{self, GsdPacking};
+    use anyhow::{Context, Result, bail};
+    use std::path::Path;
+
+    /// Reads a packing file: packing JSON, or a GSD file densest wrote (its
+    /// exact packing, `log/densest/packing_json`).
+    pub fn read(path: &Path) -> Result<PackingJson> {
+        if gsd_frame::is_gsd(path) {
+            return match gsd_frame::read(path)? {
+                GsdPacking::Exact(json) => Ok(*json),
+                GsdPacking::Float32(_) => bail!(
+                    "{}: this GSD frame has no log/densest/packing_json, so its exact shape is unknown \
+                     (a run can start from it: [start] packing in a run file that names the shape)",
+                    path.display()
+                ),
+            };
+        }
+        let text =
+            crate::input::read_text(path).with_context(|| format!("{}: cannot read", path.display()))?;
+        from_text(&text, path)
+    }
+}
 
 /// The kinds of TOML input file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

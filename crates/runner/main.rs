@@ -7,7 +7,6 @@
 mod basis_sizes;
 mod cmd;
 mod data;
-mod gsd_export;
 mod input;
 mod output;
 mod reference;
@@ -16,6 +15,7 @@ mod seeds;
 
 use clap::{CommandFactory, Parser, Subcommand};
 use cmd::{billiards, check, convert, lattice, overlap, run, shape, sweep, verify};
+use densest::formats::gsd_export;
 use std::process::ExitCode;
 
 /// Densest packings of hard particles.

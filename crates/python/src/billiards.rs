@@ -1,23 +1,24 @@
 //! `densest.billiards`: packings of growing disks (densest-billiards) with
 //! the defaults, seeds and result JSON of `densest billiards`; the
-//! container's frame, the grain analysis and the float32-safe GSD frame of
-//! a result. The runner is a binary, not a library, so its plan
-//! (`input/billiards_file.rs`), its JSON (`cmd/billiards.rs`) and its GSD
-//! frame (`gsd_export/disks.rs`) are mirrored here field for field.
+//! container's frame, the grain analysis and the GSD file of a result
+//! (written by the command's library). The command's plan
+//! (`input/billiards_file.rs`) and result JSON (`cmd/billiards.rs`) are
+//! parts of the command, not of its library, so they are mirrored here
+//! field for field.
 
 use crate::value_error;
 use crate::watch::{Value, Watch, watched};
+use densest::formats::{containers, gsd_export};
 use densest_billiards::{
-    BilliardsError, ContactKind, Container, Disk, Frame, GrainThresholds, Grains, Observer, Packing, Params,
+    BilliardsError, ContactKind, Container, Disk, GrainThresholds, Grains, Observer, Packing, Params,
     Progress, RateMeter, Restarts, Start, StopReason, find_grains, ladder_rate, search, start,
 };
-use densest_shapes::CONTACT_TOLERANCE;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -44,26 +45,13 @@ const MAX_SEEDS: u64 = 100_000;
 /// Relative difference of density within which two packings count as the same.
 const SAME_PACKING: f64 = 1e-9;
 
-/// The container of a name and an optional aspect (torus and strip only).
+/// The container of a name and an optional aspect (torus and strip only),
+/// as run files and flags name it; the error names the argument.
 pub(crate) fn parse_container(name: &str, aspect: Option<f64>) -> PyResult<Container> {
-    let a = aspect.unwrap_or(1.0);
-    let c = match name {
-        "torus" => Container::Torus { aspect: a },
-        "strip" => Container::Strip { aspect: aspect.unwrap_or(0.25) },
-        "hexagon" => Container::Hexagon,
-        "square" => Container::Square,
-        "circle" => Container::Circle,
-        "triangle" => Container::Triangle,
-        other => {
-            return Err(value_error(format!(
-                "container: unknown container {other:?}: use torus, strip, hexagon, square, circle or triangle"
-            )));
-        }
-    };
-    if aspect.is_some() && !matches!(c, Container::Torus { .. } | Container::Strip { .. }) {
-        return Err(value_error(format!("aspect: applies to the torus and the strip only, not the {name}")));
-    }
-    Ok(c)
+    containers::parse_container(name, aspect).map_err(|e| {
+        let key = if e.to_string().starts_with("unknown") { "container" } else { "aspect" };
+        value_error(format!("{key}: {e}"))
+    })
 }
 
 /// Everything a run needs, resolved from the keyword arguments.
@@ -600,156 +588,18 @@ fn disk_grains(
     Ok((g.psi6.iter().map(|p| (p[0], p[1])).collect(), g.neighbours, g.crystalline, g.grain))
 }
 
-/// The float32 values of a disk frame, and where the container lies in them.
-struct DiskFrame {
-    box_: [f32; 6],
-    position: Vec<[f32; 3]>,
-    diameter: Vec<f32>,
-    scale: f64,
-    centre: [f64; 2],
-}
-
-impl DiskFrame {
-    /// Overlapping pairs (minimum images in the periodic box) and disks
-    /// crossing a hard wall, from the float32 values in f64, touching
-    /// allowed within [`CONTACT_TOLERANCE`] of the larger radius.
-    fn overlaps(&self, container: Container) -> usize {
-        let [lx, ly, _, xy, _, _] = self.box_.map(f64::from);
-        let frame = Frame { origin: [0.0, 0.0], basis: [[lx, 0.0], [xy * ly, ly]], periodic: [true, true] };
-        let p: Vec<[f64; 2]> = self.position.iter().map(|q| [f64::from(q[0]), f64::from(q[1])]).collect();
-        let r: Vec<f64> = self.diameter.iter().map(|&d| 0.5 * f64::from(d)).collect();
-        let mut count = 0;
-        for i in 0..p.len() {
-            for j in i + 1..p.len() {
-                let d = frame.min_image([p[j][0] - p[i][0], p[j][1] - p[i][1]]);
-                let reach = r[i] + r[j] - CONTACT_TOLERANCE * r[i].max(r[j]);
-                count += usize::from(d[0] * d[0] + d[1] * d[1] < reach * reach);
-            }
-        }
-        let (s, c) = (self.scale, self.centre);
-        for (q, &ri) in p.iter().zip(&r) {
-            let inside = ri * (1.0 - CONTACT_TOLERANCE);
-            let x = [q[0] + s * c[0], q[1] + s * c[1]];
-            let off_wall = container
-                .walls()
-                .iter()
-                .any(|w| w.normal[0] * x[0] + w.normal[1] * x[1] - s * w.offset < inside);
-            let off_circle = container.circle_radius().is_some_and(|rc| x[0].hypot(x[1]) > s * rc - inside);
-            count += usize::from(off_wall || off_circle);
-        }
-        count
-    }
-}
-
-/// Relative step of the scale search: float32 rounds to 2⁻²⁴.
-const SCALE_STEP: f64 = 1.0 / (1u64 << 24) as f64;
-
-/// Largest scale tried.
-const MAX_SCALE: f64 = 1.0 + 1e-3;
-
-/// Bisection steps between the last failing and the first overlap-free scale.
-const SCALE_BISECTIONS: usize = 12;
-
-/// The smallest factor found that leaves `overlaps(factor)` zero (1, or the
-/// first of `1 + 2^k·2⁻²⁴` that does, narrowed by bisection), and the
-/// overlaps at 1.
-fn overlap_free_scale(mut overlaps: impl FnMut(f64) -> usize) -> PyResult<(f64, usize)> {
-    let at_one = overlaps(1.0);
-    if at_one == 0 {
-        return Ok((1.0, 0));
-    }
-    let (mut lo, mut hi) = (1.0, 1.0 + SCALE_STEP);
-    while overlaps(hi) != 0 {
-        lo = hi;
-        hi = 1.0 + 2.0 * (hi - 1.0);
-        if hi > MAX_SCALE {
-            return Err(value_error(format!(
-                "the float32 values overlap ({at_one} pairs) however the box is scaled up to {MAX_SCALE}"
-            )));
-        }
-    }
-    for _ in 0..SCALE_BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if overlaps(mid) == 0 { hi = mid } else { lo = mid }
-    }
-    Ok((hi, at_one))
-}
-
-/// The chunks of the one-frame GSD file `densest billiards --gsd` writes
-/// for these disks (HOOMD schema, Lz = 0; box and positions scaled out by
-/// the smallest factor found that leaves the float32 values overlap-free),
-/// as a dict of chunk name (without `particles/`, `configuration/`,
-/// `log/densest/`) to values.
+/// Writes a billiards result (the JSON text of `best.json`, or its `best`
+/// packing) to `path` as the one-frame GSD file `densest billiards --gsd`
+/// writes (HOOMD schema, Lz = 0, `Sphere` shapes, float32 overlap-free;
+/// the text kept in `log/densest/billiards_json`).
 #[pyfunction]
-#[pyo3(signature = (container, aspect, disks))]
-fn disk_gsd_frame<'py>(
-    py: Python<'py>,
-    container: &str,
-    aspect: Option<f64>,
-    disks: Vec<(f64, f64, f64)>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let c = parse_container(container, aspect)?;
-    let disks = disks_of(&disks)?;
-    if disks.is_empty() {
-        return Err(value_error("the packing holds no disk"));
-    }
-    let frame = c.frame();
-    let [a, b] = frame.basis;
-    let largest = disks.iter().map(|d| 2.0 * d.r).fold(0.0, f64::max);
-    let lx = a[0] + if frame.periodic[0] { 0.0 } else { largest };
-    let ly = b[1] + if frame.periodic[1] { 0.0 } else { largest };
-    let xy = b[0] / b[1];
-    let centre = [frame.origin[0] + 0.5 * (a[0] + b[0]), frame.origin[1] + 0.5 * (a[1] + b[1])];
-    let positions: Vec<[f64; 2]> = disks
-        .iter()
-        .map(|d| {
-            let p = frame.wrap([d.x, d.y]);
-            let q = [p[0] - centre[0], p[1] - centre[1]];
-            let f2 = q[1] / ly;
-            let f1 = (q[0] - f2 * xy * ly) / lx;
-            let (f1, f2) = (f1 - (f1 + 0.5).floor(), f2 - (f2 + 0.5).floor());
-            [f1 * lx + f2 * xy * ly, f2 * ly]
-        })
-        .collect();
-    let diameter: Vec<f32> = disks.iter().map(|d| (2.0 * d.r) as f32).collect();
-    let frame_at = |scale: f64| DiskFrame {
-        box_: [scale * lx, scale * ly, 0.0, xy, 0.0, 0.0].map(|v| v as f32),
-        position: positions.iter().map(|p| [(scale * p[0]) as f32, (scale * p[1]) as f32, 0.0]).collect(),
-        diameter: diameter.clone(),
-        scale,
-        centre,
-    };
-    let (scale, unscaled) = py.detach(|| overlap_free_scale(|s| frame_at(s).overlaps(c)))?;
-    let out = frame_at(scale);
-    let mut kinds: Vec<f32> = Vec::new();
-    let typeid: Vec<u32> = diameter
-        .iter()
-        .map(|d| {
-            let k = kinds.iter().position(|k| k == d).unwrap_or_else(|| {
-                kinds.push(*d);
-                kinds.len() - 1
-            });
-            k as u32
-        })
-        .collect();
-    let types: Vec<String> = (0..kinds.len())
-        .map(|k| if kinds.len() == 1 { "disk".to_string() } else { format!("disk{k}") })
-        .collect();
-    let d = PyDict::new(py);
-    d.set_item("box", out.box_.to_vec())?;
-    d.set_item("position", out.position)?;
-    d.set_item("diameter", out.diameter)?;
-    d.set_item("typeid", typeid)?;
-    d.set_item("types", types)?;
-    d.set_item("sphere_diameters", kinds)?;
-    d.set_item("container", c.name())?;
-    d.set_item("box_f64", vec![lx, ly, xy])?;
-    d.set_item("position_f64", positions)?;
-    d.set_item("radius_f64", disks.iter().map(|d| d.r).collect::<Vec<_>>())?;
-    d.set_item("container_origin", vec![[-scale * centre[0], -scale * centre[1]]])?;
-    d.set_item("scale", scale)?;
-    d.set_item("unscaled_float32_overlaps", unscaled as u64)?;
-    Ok(d)
+fn write_disks_gsd(py: Python<'_>, path: &str, result: &str) -> PyResult<()> {
+    let value: serde_json::Value = serde_json::from_str(result).map_err(value_error)?;
+    let (container, disks, phi) = gsd_export::billiards_packing(&value)
+        .ok_or_else(|| value_error("not a billiards result (no container and disks)"))?
+        .map_err(value_error)?;
+    py.detach(|| gsd_export::write_disks(Path::new(path), container, &disks, phi, result))
+        .map_err(value_error)
 }
 
 /// Adds this module's functions to the extension module.
@@ -757,6 +607,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(billiards, m)?)?;
     m.add_function(wrap_pyfunction!(container_frame, m)?)?;
     m.add_function(wrap_pyfunction!(disk_grains, m)?)?;
-    m.add_function(wrap_pyfunction!(disk_gsd_frame, m)?)?;
+    m.add_function(wrap_pyfunction!(write_disks_gsd, m)?)?;
     Ok(())
 }

@@ -9,26 +9,30 @@
 //! same for `densest billiards` and `densest lattice`; `watch` runs their
 //! work on rayon's threads while the calling thread serves the callback.
 //!
-//! Packings cross the boundary as the packing-file JSON text (docs/FILES.md);
-//! the small writer here mirrors the runner's `PackingJson::new` field for
-//! field (the runner is a binary, not a library).
+//! Packings cross the boundary as the packing-file JSON text (docs/FILES.md).
+//! Shape files, packing JSON and GSD files are read and written by the
+//! `densest` command's own library ([`densest::formats`]), so the package
+//! and the command agree on every file.
 
 mod billiards;
 mod lattice;
 mod watch;
 
+use densest::formats::gsd_export;
+use densest::formats::packing_json::{PackingJson, ShapeJson, StructureJson};
+use densest::formats::shape_file::{bulge_edge, hoomd_shape, parse_shape};
 use densest_asc::{
-    Control, Neighbourhood, Observer, Packing, Progress, Schedule, SeedSearch, StructureTolerances,
-    structure, supercell_starts,
+    Control, Neighbourhood, Observer, Packing, Progress, Schedule, SeedSearch, supercell_starts,
 };
-use densest_shapes::{Arc, Edge, Segment, Shape, Vec2, families, overlaps};
+use densest_shapes::{Edge, Shape, Vec2, families, overlaps};
 use nalgebra::Matrix2;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde_json::{Value, json};
+use serde_json::json;
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// Density of the random starts, as `densest run` on a shape file.
@@ -56,52 +60,6 @@ fn param(params: &[(String, f64)], key: &str, family: &str) -> PyResult<f64> {
         .find(|(k, _)| k == key)
         .map(|(_, v)| *v)
         .ok_or_else(|| value_error(format!("family {family:?} needs the parameter {key}")))
-}
-
-fn edge_json(e: &Edge) -> Value {
-    let p = |v: Vec2| json!([v.x, v.y]);
-    match e {
-        Edge::Segment(s) => json!({"kind": "segment", "from": p(s.from), "to": p(s.to)}),
-        Edge::Spike(s) => json!({"kind": "spike", "from": p(s.from), "to": p(s.to)}),
-        Edge::Arc(a) => {
-            json!({"kind": "arc", "center": p(a.center), "radius": a.radius, "from": p(a.from), "to": p(a.to), "ccw": a.ccw})
-        }
-    }
-}
-
-fn edge_from_json(v: &Value, i: usize) -> PyResult<Edge> {
-    let bad = || value_error(format!("edges[{i}]: expected a segment, arc or spike as in a packing file"));
-    let point = |key: &str| -> PyResult<Vec2> {
-        let a = v[key].as_array().filter(|a| a.len() == 2).ok_or_else(bad)?;
-        Ok(Vec2::new(a[0].as_f64().ok_or_else(bad)?, a[1].as_f64().ok_or_else(bad)?))
-    };
-    let seg = || -> PyResult<Segment> { Ok(Segment { from: point("from")?, to: point("to")? }) };
-    match v["kind"].as_str() {
-        Some("segment") => Ok(Edge::Segment(seg()?)),
-        Some("spike") => Ok(Edge::Spike(seg()?)),
-        Some("arc") => {
-            let radius = v["radius"].as_f64().ok_or_else(bad)?;
-            let ccw = v["ccw"].as_bool().ok_or_else(bad)?;
-            Ok(Edge::Arc(Arc::new(point("center")?, radius, point("from")?, point("to")?, ccw)))
-        }
-        _ => Err(bad()),
-    }
-}
-
-/// The edge from `a` to `b` with DXF bulge `tan(θ/4)` (θ the signed sweep).
-fn bulge_edge(a: Vec2, b: Vec2, bulge: f64) -> Edge {
-    if bulge == 0.0 {
-        return Edge::Segment(Segment { from: a, to: b });
-    }
-    let sweep = 4.0 * bulge.atan();
-    let chord = b - a;
-    let len = chord.norm();
-    let radius = len / (2.0 * (0.5 * sweep).sin().abs());
-    let left = if len > 0.0 { Vec2::new(-chord.y, chord.x) / len } else { Vec2::zeros() };
-    let center = 0.5 * (a + b) + left * (0.5 * len / (0.5 * sweep).tan());
-    let mut arc = Arc::new(center, radius, a, b, sweep > 0.0);
-    arc.sweep = sweep;
-    Edge::Arc(arc)
 }
 
 #[pymethods]
@@ -174,22 +132,45 @@ impl PyShape {
     /// A shape from a packing file's `shape` object (JSON text).
     #[staticmethod]
     fn from_packing_shape(text: &str) -> PyResult<PyShape> {
-        let v: Value = serde_json::from_str(text).map_err(value_error)?;
-        let edges = v["edges"].as_array().ok_or_else(|| value_error("shape.edges is not a list"))?;
-        let (mut boundary, mut spikes) = (Vec::new(), Vec::new());
-        for (i, e) in edges.iter().enumerate() {
-            match edge_from_json(e, i)? {
-                Edge::Spike(s) => spikes.push(s),
-                e => boundary.push(e),
+        let stored: ShapeJson = serde_json::from_str(text).map_err(|e| value_error(format!("shape: {e}")))?;
+        let shape = stored.to_shape("shape").map_err(value_error)?;
+        let params = stored.params.iter().filter_map(|(k, x)| Some((k.clone(), x.as_f64()?))).collect();
+        Ok(PyShape { shape, family: stored.family, params })
+    }
+
+    /// A shape file as `densest shape` reads it: TOML (a family, a
+    /// spheropolygon, a custom boundary of edges or vertices with bulges,
+    /// spikes) or JSON with HOOMD's keys; `sets` overrides parameters as
+    /// `--set KEY=VALUE` does.
+    #[staticmethod]
+    #[pyo3(signature = (path, sets=Vec::new()))]
+    fn from_file(path: &str, sets: Vec<(String, f64)>) -> PyResult<PyShape> {
+        let text =
+            std::fs::read_to_string(path).map_err(|e| value_error(format!("{path}: cannot read: {e}")))?;
+        let loaded = parse_shape(&text, Path::new(path), &sets).map_err(value_error)?;
+        Ok(PyShape { shape: loaded.shape, family: loaded.family, params: loaded.params })
+    }
+
+    /// A shape from a HOOMD shape dictionary (JSON text): `Polygon`,
+    /// `ConvexPolygon`, `SimplePolygon`, `ConvexSpheropolygon`,
+    /// `Sphere`/`Disk`.
+    #[staticmethod]
+    fn from_hoomd(text: &str) -> PyResult<PyShape> {
+        let value: serde_json::Value = serde_json::from_str(text).map_err(value_error)?;
+        let (shape, radius) = hoomd_shape(&value).map_err(value_error)?;
+        Ok(match radius {
+            Some(r) => {
+                PyShape { shape, family: "spheropolygon".into(), params: vec![("sweep_radius".into(), r)] }
             }
-        }
-        let family = v["family"].as_str().unwrap_or("custom").to_string();
-        let params = v["params"]
-            .as_object()
-            .map(|m| m.iter().filter_map(|(k, x)| Some((k.clone(), x.as_f64()?))).collect())
-            .unwrap_or_default();
-        let shape = Shape::new(family.clone(), boundary, spikes).map_err(value_error)?;
-        Ok(PyShape { shape, family, params })
+            None => PyShape { shape, family: "custom".into(), params: Vec::new() },
+        })
+    }
+
+    /// The outline GSD files carry (`particles/type_shapes`), as the
+    /// command writes it: vertices in boundary order, arcs sampled every
+    /// 5° and within 2e-5 circumradii, spikes drawn out and back.
+    fn display_polygon(&self) -> Vec<[f64; 2]> {
+        gsd_export::display_polygon(&self.shape)
     }
 
     /// Exact area.
@@ -230,7 +211,7 @@ impl PyShape {
 
     /// The packing file's `shape` object, as JSON text.
     fn shape_json(&self) -> String {
-        shape_value(self).to_string()
+        json!(ShapeJson::new(&self.shape, &self.family, &self.params)).to_string()
     }
 
     /// The outline as a polygon for display: vertices in boundary order,
@@ -257,15 +238,6 @@ impl PyShape {
     }
 }
 
-fn shape_value(s: &PyShape) -> Value {
-    json!({
-        "family": s.family,
-        "params": s.params.iter().map(|(k, v)| (k.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
-        "area": s.shape.area(),
-        "edges": s.shape.edges().map(|e| edge_json(&e)).collect::<Vec<_>>(),
-    })
-}
-
 /// A packing from its lattice rows, centroids and angles.
 fn packing_of(lattice: [[f64; 2]; 2], positions: &[(f64, f64)], angles: &[f64]) -> PyResult<Packing> {
     let [a, b] = lattice;
@@ -281,48 +253,25 @@ fn packing_of(lattice: [[f64; 2]; 2], positions: &[(f64, f64)], angles: &[f64]) 
     Ok(Packing { lattice: m, frac, angle: angles.to_vec() })
 }
 
-/// What a packing is, as the packing file's `structure` object.
-fn structure_value(shape: &Shape, p: &Packing) -> Value {
-    let s = structure(shape, p, &StructureTolerances::default());
-    json!({
-        "primitive_basis": s.primitive_basis, "group": s.group.name(),
-        "centrally_symmetric_basis": s.centrally_symmetric_basis, "convex": s.convex,
-        "centrally_symmetric_particle": s.centrally_symmetric_particle,
-        "contacts_per_particle": s.contacts_per_particle, "rattlers": s.rattlers,
-        "certified": s.certified, "residual": Some(s.residual).filter(|r| r.is_finite()),
-    })
-}
-
-/// The packing file of `p` (docs/FILES.md), as the runner writes it.
-fn packing_value(
+/// The packing file of `p` (docs/FILES.md), as `densest run` writes it.
+fn packing_json(
     shape: &PyShape,
     p: &Packing,
     seed: Option<u64>,
-    settings: Value,
+    settings: serde_json::Value,
     interrupted: bool,
-) -> Value {
-    let l = p.lattice;
-    let mut v = json!({
-        "format": "densest-packing", "format_version": 1,
-        "densest_version": env!("CARGO_PKG_VERSION"),
-        "phi": p.density(shape.shape.area()),
-        "basis": p.len(),
-        "lattice": [[l[(0, 0)], l[(1, 0)]], [l[(0, 1)], l[(1, 1)]]],
-        "particles": (0..p.len()).map(|i| {
-            let c = p.position(i);
-            json!({"x": c.x, "y": c.y, "theta": p.angle[i]})
-        }).collect::<Vec<_>>(),
-        "shape": shape_value(shape),
-        "structure": structure_value(&shape.shape, p),
-        "settings": settings,
-    });
-    if let Some(s) = seed {
-        v["seed"] = json!(s);
-    }
-    if interrupted {
-        v["interrupted"] = json!(true);
-    }
-    v
+) -> PackingJson {
+    let mut json = PackingJson::new(p, &shape.shape, &shape.family, &shape.params, seed);
+    json.settings = Some(settings);
+    json.interrupted = interrupted;
+    json
+}
+
+/// A packing file's text as the command reads it: its shape and packing.
+fn read_packing(text: &str) -> PyResult<(PackingJson, Shape, Packing)> {
+    let json = densest::formats::packing_json::from_text(text, Path::new("packing")).map_err(value_error)?;
+    let (shape, packing) = json.to_packing("packing").map_err(value_error)?;
+    Ok((json, shape, packing))
 }
 
 /// Calls the Python progress callback now and then, and stops the search
@@ -450,8 +399,8 @@ fn run(
         return Err(e);
     }
     let (_, _, seed, packing) = best.ok_or_else(|| value_error("no search finished"))?;
-    let v = packing_value(shape, &packing, Some(seed), settings, interrupted);
-    Ok((v.to_string(), runs))
+    let json = packing_json(shape, &packing, Some(seed), settings, interrupted);
+    Ok((serde_json::to_string(&json).map_err(value_error)?, runs))
 }
 
 /// What a packing is (the packing file's `structure`), as JSON text.
@@ -463,7 +412,7 @@ fn packing_structure(
     angles: Vec<f64>,
 ) -> PyResult<String> {
     let p = packing_of(lattice, &positions, &angles)?;
-    Ok(structure_value(&shape.shape, &p).to_string())
+    Ok(json!(StructureJson::of(&shape.shape, &p)).to_string())
 }
 
 /// Overlapping pairs (each unordered pair of images once) of a packing,
@@ -487,6 +436,16 @@ fn overlapping_pairs(
     }))
 }
 
+/// Writes a packing file's packing (JSON text) to `path` as the one-frame
+/// GSD file `densest convert` writes (HOOMD schema, Lz = 0, box and
+/// positions scaled out by the smallest factor found that leaves the
+/// float32 values overlap-free, `log/densest/scale`).
+#[pyfunction]
+fn write_packing_gsd(py: Python<'_>, path: &str, packing: &str) -> PyResult<()> {
+    let (json, shape, _) = read_packing(packing)?;
+    py.detach(|| gsd_export::write(Path::new(path), &json, &shape)).map_err(value_error)
+}
+
 /// The Rust half of the `densest` package.
 #[pymodule]
 fn _densest(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -494,6 +453,7 @@ fn _densest(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(packing_structure, m)?)?;
     m.add_function(wrap_pyfunction!(overlapping_pairs, m)?)?;
+    m.add_function(wrap_pyfunction!(write_packing_gsd, m)?)?;
     billiards::register(m)?;
     lattice::register(m)?;
     Ok(())

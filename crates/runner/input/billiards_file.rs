@@ -5,6 +5,7 @@
 use crate::input::read_text;
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
+pub use densest::formats::containers::parse_container;
 use densest_billiards::{BilliardsError, Container, Params, Restarts, Start, start};
 use serde::Deserialize;
 use std::path::Path;
@@ -138,24 +139,6 @@ impl Namer {
             _ => format!("--{}", key.replace('_', "-")),
         }
     }
-}
-
-/// The container of a name and an optional aspect (torus and strip only).
-pub fn parse_container(name: &str, aspect: Option<f64>) -> Result<Container> {
-    let a = aspect.unwrap_or(1.0);
-    let c = match name {
-        "torus" => Container::Torus { aspect: a },
-        "strip" => Container::Strip { aspect: aspect.unwrap_or(0.25) },
-        "hexagon" => Container::Hexagon,
-        "square" => Container::Square,
-        "circle" => Container::Circle,
-        "triangle" => Container::Triangle,
-        other => bail!("unknown container {other:?}: use torus, strip, hexagon, square, circle or triangle"),
-    };
-    if aspect.is_some() && !matches!(c, Container::Torus { .. } | Container::Strip { .. }) {
-        bail!("applies to the torus and the strip only, not the {name}");
-    }
-    Ok(c)
 }
 
 /// The plan from a run file (if any) and the flags `args`, which win over it;

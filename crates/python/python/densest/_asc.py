@@ -3,6 +3,7 @@
 
 import json
 import math
+import os
 
 import numpy
 
@@ -44,55 +45,24 @@ class Shape:
     def from_hoomd(shape):
         """A shape from a HOOMD shape dictionary (``Polygon``,
         ``ConvexPolygon``, ``SimplePolygon``, ``ConvexSpheropolygon``,
-        ``Sphere``/``Disk``)."""
-        kind = shape.get("type")
-        radius = shape.get("sweep_radius", shape.get("rounding_radius", 0.0))
-        if kind in ("Sphere", "Disk"):
-            return Shape.spheropolygon([[0.0, 0.0]], 0.5 * float(shape["diameter"]))
-        if kind not in ("Polygon", "ConvexPolygon", "SimplePolygon", "ConvexSpheropolygon"):
-            raise ValueError(f"type {kind!r}: not a 2D shape densest reads")
-        if kind == "ConvexSpheropolygon" or radius:
-            return Shape.spheropolygon(shape["vertices"], radius)
-        return Shape.polygon(shape["vertices"])
+        ``Sphere``/``Disk``), read as ``densest`` reads a JSON shape file."""
+        text = json.dumps(shape, default=lambda v: v.tolist() if hasattr(v, "tolist") else float(v))
+        return Shape(_densest.RustShape.from_hoomd(text))
 
     @staticmethod
-    def from_file(path):
-        """A shape file: TOML as ``densest shape`` reads it (the families,
-        ``spheropolygon``, ``custom`` with vertices or edges), a JSON HOOMD
-        shape dictionary, or a packing file (its shape)."""
+    def from_file(path, **sets):
+        """A shape file as ``densest shape`` reads it: TOML (the families,
+        ``spheropolygon``, ``custom`` with vertices or edges, spikes), a
+        JSON HOOMD shape dictionary, or a packing file (its shape);
+        ``sets`` override parameters as ``--set KEY=VALUE`` does."""
         path = str(path)
-        with open(path, "rb") as f:
-            raw = f.read()
-        text = raw.decode()
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
         if text.lstrip().startswith("{"):
             data = json.loads(text)
-            if "shape" in data and "edges" in data["shape"]:
+            if isinstance(data.get("shape"), dict) and "edges" in data["shape"]:
                 return Shape(_densest.RustShape.from_packing_shape(json.dumps(data["shape"])))
-            return Shape.from_hoomd(data)
-        try:
-            import tomllib
-        except ImportError:  # Python < 3.11
-            import tomli as tomllib
-
-        data = tomllib.loads(text)
-        family = data.get("family")
-        if family == "spheropolygon":
-            return Shape.spheropolygon(data["vertices"], data["sweep_radius"])
-        if family == "custom":
-            if "edges" in data:
-                return Shape(_densest.RustShape.from_packing_shape(json.dumps({"edges": data["edges"]})))
-            vertices = data["vertices"]
-            bulges = data.get("bulges")
-            if bulges is None and any(isinstance(v, dict) for v in vertices):
-                bulges = [v.get("bulge", 0.0) if isinstance(v, dict) else 0.0 for v in vertices]
-            points = [v["at"] if isinstance(v, dict) else v for v in vertices]
-            if data.get("spikes"):
-                raise ValueError(f"{path}: spikes: build spiked shapes with the densest command")
-            return Shape.polygon(points, bulges)
-        params = {k: v for k, v in data.items() if k in ("sides", "w", "k")}
-        if family == "curved_triangle" and "k_prime" in data:
-            raise ValueError(f"{path}: k_prime: give k in Python")
-        return Shape.family(family, **params)
+        return Shape(_densest.RustShape.from_file(path, [(k, float(v)) for k, v in sets.items()]))
 
     area = property(lambda self: self._rust.area, doc="Exact area.")
     circumradius = property(lambda self: self._rust.circumradius, doc="Largest centroid-boundary distance.")
@@ -107,8 +77,9 @@ class Shape:
         return numpy.array(self._rust.outline(tolerance))
 
     def to_hoomd(self):
-        """The shape as GSD's ``type_shapes`` entry (a display polygon)."""
-        return {"type": "Polygon", "rounding_radius": 0.0, "vertices": self.outline().tolist()}
+        """The shape as GSD's ``type_shapes`` entry (the display polygon
+        ``densest`` writes into GSD files)."""
+        return {"type": "Polygon", "rounding_radius": 0.0, "vertices": [list(v) for v in self._rust.display_polygon()]}
 
     def _repr_svg_(self):
         v = self.outline(1e-3)
@@ -191,79 +162,17 @@ class Packing:
                                           [tuple(p) for p in self.positions], list(self.angles))
 
     def to_hoomd(self):
-        """``(shape, frame)``: the HOOMD shape dictionary and a one-frame
-        ``gsd.hoomd.Frame`` as ``densest convert`` writes it (Lz = 0, box and
-        positions scaled out by the smallest factor found that leaves the
-        float32 values overlap-free, ``log['densest/scale']``)."""
-        import gsd.hoomd
-
-        (ax, ay), (bx, by) = self.lattice
-        if ax * by - ay * bx < 0:
-            (ax, ay), (bx, by) = (bx, by), (ax, ay)
-        rotation = -math.atan2(ay, ax)
-        c, s = math.cos(rotation), math.sin(rotation)
-        lx = math.hypot(ax, ay)
-        bx, by = c * bx - s * by, s * bx + c * by
-        ly, xy = by, bx / by
-        positions = []
-        for x, y in self.positions:
-            qx, qy = c * x - s * y, s * x + c * y
-            f2 = qy / ly
-            f1 = (qx - f2 * bx) / lx
-            f1, f2 = f1 - math.floor(f1 + 0.5), f2 - math.floor(f2 + 0.5)
-            positions.append((f1 * lx + f2 * bx, f2 * ly))
-        positions = numpy.array(positions)
-        thetas = self.angles + rotation
-        quats = numpy.zeros((len(thetas), 4), dtype=numpy.float32)
-        quats[:, 0] = numpy.cos(thetas / 2)
-        quats[:, 3] = numpy.sin(thetas / 2)
-
-        def float32_at(scale):
-            box = numpy.array([scale * lx, scale * ly, 0, xy, 0, 0], dtype=numpy.float32)
-            pos = numpy.zeros((len(positions), 3), dtype=numpy.float32)
-            pos[:, :2] = scale * positions
-            return box, pos
-
-        def overlaps(scale):
-            box, pos = float32_at(scale)
-            blx, bly, _, bxy = (float(v) for v in box[:4])
-            angles = [2 * math.atan2(float(q[3]), float(q[0])) for q in quats]
-            return _densest.overlapping_pairs(self.shape._rust, [[blx, 0.0], [bxy * bly, bly]],
-                                              [(float(p[0]), float(p[1])) for p in pos], angles)
-
-        unscaled = overlaps(1.0)
-        scale = _overlap_free_scale(overlaps, unscaled)
-        box, pos = float32_at(scale)
-        shape = self.shape.to_hoomd()
-        frame = gsd.hoomd.Frame()
-        frame.configuration.step = 0
-        frame.configuration.dimensions = 2
-        frame.configuration.box = box
-        frame.particles.N = len(pos)
-        frame.particles.types = [self.shape.family_name]
-        frame.particles.type_shapes = [shape]
-        frame.particles.typeid = numpy.zeros(len(pos), dtype=numpy.uint32)
-        frame.particles.position = pos
-        frame.particles.orientation = quats
-        frame.log = {
-            "densest/box_f64": numpy.array([[lx, 0.0], [bx, by]]),
-            "densest/position_f64": positions,
-            "densest/theta_f64": thetas,
-            "densest/rotation": numpy.array([rotation]),
-            "densest/scale": numpy.array([scale]),
-            "densest/unscaled_float32_overlaps": numpy.array([unscaled], dtype=numpy.uint64),
-            "densest/phi": numpy.array([self.phi]),
-            "densest/packing_json": json.dumps(self._data),
-        }
-        return shape, frame
+        """``(shape, frame)``: the HOOMD shape dictionary and the
+        ``gsd.hoomd.Frame`` of :meth:`to_gsd`'s file."""
+        return _read_back(self.to_gsd)
 
     def to_gsd(self, path):
-        """Writes :meth:`to_hoomd`'s frame as a one-frame GSD file."""
-        import gsd.hoomd
-
-        _, frame = self.to_hoomd()
-        with gsd.hoomd.open(str(path), "w") as f:
-            f.append(frame)
+        """Writes the packing as the one-frame GSD file ``densest convert``
+        writes (HOOMD schema, Lz = 0, the box and positions scaled out by
+        the smallest factor found that leaves the float32 values
+        overlap-free, ``log/densest/scale``; the exact values and the
+        packing file under ``log/densest/``)."""
+        _densest.write_packing_gsd(str(path), json.dumps(self._data))
 
     def _repr_svg_(self):
         outline = self.shape.outline(1e-3)
@@ -293,24 +202,19 @@ class Packing:
                 f"{' interrupted' if self.interrupted else ''}>")
 
 
-def _overlap_free_scale(overlaps, unscaled):
-    """The smallest factor found that makes ``overlaps(factor)`` zero: 1, or
-    the first of 1 + 2^k·2^-24 that is, narrowed by bisection (as the
-    densest command's GSD writer)."""
-    if unscaled == 0:
-        return 1.0
-    lo, hi = 1.0, 1.0 + 2.0**-24
-    while overlaps(hi):
-        lo, hi = hi, 1.0 + 2.0 * (hi - 1.0)
-        if hi > 1.001:
-            raise ValueError("the float32 values overlap however the box is scaled")
-    for _ in range(12):
-        mid = 0.5 * (lo + hi)
-        if overlaps(mid):
-            lo = mid
-        else:
-            hi = mid
-    return hi
+def _read_back(write):
+    """``(shape, frame)`` of the one-frame GSD file ``write(path)`` writes:
+    its first type's shape dictionary and the frame, read with gsd.hoomd."""
+    import tempfile
+
+    import gsd.hoomd
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "frame.gsd")
+        write(path)
+        with gsd.hoomd.open(path) as traj:
+            frame = traj[0]
+    return frame.particles.type_shapes[0], frame
 
 
 def run(shape, basis=(1, 2, 3, 4, 5, 6), seeds=4, first_seed=1, progress=None):

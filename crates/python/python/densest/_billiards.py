@@ -7,6 +7,7 @@ import math
 import numpy
 
 from . import _densest
+from ._asc import _read_back
 
 CONTAINERS = ("torus", "strip", "hexagon", "square", "circle", "triangle")
 
@@ -107,47 +108,20 @@ class Billiards:
         return numpy.array(self._grain_analysis()[2], dtype=bool)
 
     def to_hoomd(self):
-        """``(shapes, frame)``: the HOOMD ``Sphere`` shape dictionaries (one
-        type per diameter) and a one-frame ``gsd.hoomd.Frame`` as
-        ``densest billiards --gsd`` writes it (Lz = 0; the container's
-        periodic cell, or its extent plus a diameter along walls; box and
-        positions scaled out by the smallest factor found that leaves the
-        float32 values overlap-free, ``log['densest/scale']``)."""
-        import gsd.hoomd
-
-        disks = [(d["x"], d["y"], d["r"]) for d in self._best["disks"]]
-        c = _densest.disk_gsd_frame(self.container, self.aspect, disks)
-        shapes = [{"type": "Sphere", "diameter": float(d)} for d in c["sphere_diameters"]]
-        frame = gsd.hoomd.Frame()
-        frame.configuration.step = 0
-        frame.configuration.dimensions = 2
-        frame.configuration.box = numpy.array(c["box"], dtype=numpy.float32)
-        frame.particles.N = len(disks)
-        frame.particles.types = c["types"]
-        frame.particles.type_shapes = shapes
-        frame.particles.typeid = numpy.array(c["typeid"], dtype=numpy.uint32)
-        frame.particles.position = numpy.array(c["position"], dtype=numpy.float32)
-        frame.particles.diameter = numpy.array(c["diameter"], dtype=numpy.float32)
-        frame.log = {
-            "densest/container": c["container"],
-            "densest/box_f64": numpy.array(c["box_f64"]),
-            "densest/position_f64": numpy.array(c["position_f64"]),
-            "densest/radius_f64": numpy.array(c["radius_f64"]),
-            "densest/container_origin": numpy.array(c["container_origin"]),
-            "densest/scale": numpy.array([c["scale"]]),
-            "densest/unscaled_float32_overlaps": numpy.array([c["unscaled_float32_overlaps"]], dtype=numpy.uint64),
-            "densest/phi": numpy.array([self.phi]),
-            "densest/billiards_json": self.to_json(),
-        }
-        return shapes, frame
+        """``(shape, frame)``: the first type's HOOMD ``Sphere`` dictionary
+        and the ``gsd.hoomd.Frame`` of :meth:`to_gsd`'s file (all types'
+        shapes are ``frame.particles.type_shapes``)."""
+        return _read_back(self.to_gsd)
 
     def to_gsd(self, path):
-        """Writes :meth:`to_hoomd`'s frame as a one-frame GSD file."""
-        import gsd.hoomd
-
-        _, frame = self.to_hoomd()
-        with gsd.hoomd.open(str(path), "w") as f:
-            f.append(frame)
+        """Writes the packing as the one-frame GSD file ``densest billiards
+        --gsd`` writes (HOOMD schema, Lz = 0; the container's periodic cell,
+        or its extent plus a diameter along walls; ``Sphere`` shapes, one
+        type per diameter; box and positions scaled out by the smallest
+        factor found that leaves the float32 values overlap-free,
+        ``log/densest/scale``; the exact values and this result's JSON
+        under ``log/densest/``)."""
+        _densest.write_disks_gsd(str(path), self.to_json())
 
     def _outline(self):
         """The container's boundary as SVG markup (y up, flipped later)."""

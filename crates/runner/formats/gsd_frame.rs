@@ -8,7 +8,7 @@
 //! [`Float32Frame`] is also what the GSD writer checks: the packing exactly
 //! as a reader of the float32 chunks sees it (HOOMD, freud, OVITO).
 
-use crate::input::packing_file::PackingJson;
+use crate::formats::packing_json::PackingJson;
 use anyhow::{Context, Result, anyhow, bail};
 use densest_asc::Packing;
 use densest_shapes::Vec2;

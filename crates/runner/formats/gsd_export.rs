@@ -15,8 +15,8 @@
 //! `log/`: `log/densest/box_f64` (the rotated lattice rows), `position_f64`,
 //! `theta_f64`, the rotation applied, and the whole packing JSON.
 
-use crate::input::gsd_frame::Float32Frame;
-use crate::input::packing_file::PackingJson;
+use crate::formats::gsd_frame::Float32Frame;
+use crate::formats::packing_json::PackingJson;
 use anyhow::{Context, Result, anyhow, bail};
 use densest_asc::Neighbourhood;
 use densest_shapes::{Edge, Motion, Shape, Vec2, overlaps};

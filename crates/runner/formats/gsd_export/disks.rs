@@ -154,7 +154,7 @@ pub fn billiards_packing(value: &serde_json::Value) -> Option<Result<(Container,
     let container = best.get("container")?.as_str()?;
     Some((|| {
         let aspect = best.get("aspect").and_then(|a| a.as_f64());
-        let container = crate::input::billiards_file::parse_container(container, aspect)?;
+        let container = crate::formats::containers::parse_container(container, aspect)?;
         let disks = best["disks"]
             .as_array()
             .ok_or_else(|| anyhow::anyhow!("`disks` is not a list"))?

@@ -4,7 +4,7 @@
 //! Every problem is reported with the file's name and, where it can be
 //! traced, the line of the offending field or edge.
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Result, anyhow, bail};
 use densest_shapes::{Arc, Edge, Segment, Shape, Vec2, families};
 use serde::Deserialize;
 use std::path::Path;
@@ -14,7 +14,8 @@ use toml::Spanned;
 #[derive(Debug, Deserialize, Clone)]
 #[serde(deny_unknown_fields)]
 pub struct ShapeFile {
-    /// `"shape"` when given (see [`crate::input::Kind`]).
+    /// `"shape"` when given (the file's kind; files without it are told
+    /// apart by their keys).
     #[serde(rename = "kind")]
     pub _kind: Option<String>,
     /// Display name.
@@ -219,13 +220,6 @@ pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, f64)>> {
         bail!("--set k and --set k_prime: give either, not both (they set the same curvature)");
     }
     Ok(parsed)
-}
-
-/// Reads and builds a shape file, applying `--set` overrides.
-pub fn load_shape(path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
-    let text = crate::input::read_text(path)
-        .with_context(|| format!("{}: cannot read the shape file", path.display()))?;
-    parse_shape(&text, path, sets)
 }
 
 /// Builds a shape from the text of a shape file (`path` names it in errors):
@@ -584,8 +578,9 @@ fn custom_shape(file: &ShapeFile, text: &str, name: &str) -> Result<Shape> {
     })
 }
 
-/// The edge from `a` to `b` with DXF bulge `tan(θ/4)`.
-fn bulge_edge(a: Vec2, b: Vec2, bulge: f64) -> Edge {
+/// The edge from `a` to `b` with DXF bulge `tan(θ/4)` (θ the signed sweep
+/// of the arc; 0 gives a segment).
+pub fn bulge_edge(a: Vec2, b: Vec2, bulge: f64) -> Edge {
     if bulge == 0.0 {
         return Edge::Segment(Segment { from: a, to: b });
     }

@@ -1,9 +1,8 @@
 //! The packing JSON format (DESIGN §5): self-contained, so anyone can
 //! re-check a packing with nothing but the file.
 
-use crate::input::gsd_frame::{self, GsdPacking};
-use crate::input::shape_file::{EdgeSpec, edge_from_spec, edge_to_spec};
-use anyhow::{Context, Result, anyhow, bail};
+use crate::formats::shape_file::{EdgeSpec, edge_from_spec, edge_to_spec};
+use anyhow::{Result, anyhow, bail};
 use densest_asc::{Packing, Structure, StructureTolerances, structure};
 use densest_shapes::{Edge, Shape, Vec2};
 use nalgebra::Matrix2;
@@ -34,6 +33,32 @@ pub struct ShapeJson {
     pub area: f64,
     /// Boundary edges then spikes, body frame.
     pub edges: Vec<EdgeSpec>,
+}
+
+impl ShapeJson {
+    /// The stored form of `shape`, of family `family` with `params`.
+    pub fn new(shape: &Shape, family: &str, params: &[(String, f64)]) -> ShapeJson {
+        ShapeJson {
+            family: family.to_string(),
+            params: params.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect(),
+            area: shape.area(),
+            edges: shape.edges().map(|e| edge_to_spec(&e)).collect(),
+        }
+    }
+
+    /// Rebuilds the shape from the stored edges (checked like any custom
+    /// shape; `name` names the file in errors).
+    pub fn to_shape(&self, name: &str) -> Result<Shape> {
+        let mut boundary = Vec::new();
+        let mut spikes = Vec::new();
+        for spec in &self.edges {
+            match edge_from_spec(spec) {
+                Edge::Spike(s) => spikes.push(s),
+                e => boundary.push(e),
+            }
+        }
+        Shape::new(self.family.clone(), boundary, spikes).map_err(|e| anyhow!("{name}: shape.edges: {e}"))
+    }
 }
 
 /// What a packing is ([`densest_asc::structure`] with the default
@@ -159,12 +184,7 @@ impl PackingJson {
                     ParticleJson { x: p.x, y: p.y, theta: packing.angle[i] }
                 })
                 .collect(),
-            shape: ShapeJson {
-                family: family.to_string(),
-                params: params.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect(),
-                area: shape.area(),
-                edges: shape.edges().map(|e| edge_to_spec(&e)).collect(),
-            },
+            shape: ShapeJson::new(shape, family, params),
             structure: Some(StructureJson::of(shape, packing)),
             interrupted: false,
             settings: None,
@@ -175,16 +195,7 @@ impl PackingJson {
     /// Rebuilds the shape from the stored edges (checked like any custom
     /// shape) and the packing from the stored lattice and particles.
     pub fn to_packing(&self, name: &str) -> Result<(Shape, Packing)> {
-        let mut boundary = Vec::new();
-        let mut spikes = Vec::new();
-        for spec in &self.shape.edges {
-            match edge_from_spec(spec) {
-                Edge::Spike(s) => spikes.push(s),
-                e => boundary.push(e),
-            }
-        }
-        let shape = Shape::new(self.shape.family.clone(), boundary, spikes)
-            .map_err(|e| anyhow!("{name}: shape.edges: {e}"))?;
+        let shape = self.shape.to_shape(name)?;
         let [a, b] = self.lattice;
         if a.iter().chain(b.iter()).any(|x| !x.is_finite()) {
             bail!("{name}: lattice has a number that is not finite");
@@ -243,21 +254,10 @@ fn images_within_reach(packing: &Packing, reach: f64) -> f64 {
     (2.0 * reach / height + 1.0).powi(2)
 }
 
-/// Reads a packing file: packing JSON, or a GSD file densest wrote (its
-/// exact packing, `log/densest/packing_json`).
-pub fn read(path: &Path) -> Result<PackingJson> {
-    if gsd_frame::is_gsd(path) {
-        return match gsd_frame::read(path)? {
-            GsdPacking::Exact(json) => Ok(*json),
-            GsdPacking::Float32(_) => bail!(
-                "{}: this GSD frame has no log/densest/packing_json, so its exact shape is unknown \
-                 (a run can start from it: [start] packing in a run file that names the shape)",
-                path.display()
-            ),
-        };
-    }
-    let text = crate::input::read_text(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    let json: PackingJson = serde_json::from_str(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+/// A packing file's JSON text (`path` names it in errors), refused when it
+/// states another format or a newer version.
+pub fn from_text(text: &str, path: &Path) -> Result<PackingJson> {
+    let json: PackingJson = serde_json::from_str(text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
     if let Some(format) = json.format.as_deref().filter(|f| *f != FORMAT) {
         bail!("{}: format = {format:?}: not a densest packing file (expected {FORMAT:?})", path.display());
     }

@@ -1,0 +1,15 @@
+//! The file formats (docs/FILES.md).
+//!
+//! - [`shape_file`]: shape files (TOML, or JSON with HOOMD's keys) and the
+//!   written form of edges.
+//! - [`packing_json`]: the packing file (JSON): fields, writer, reader's
+//!   checks, and the packing it describes.
+//! - [`gsd_frame`]: GSD frames read as packings; [`gsd_export`]: packings
+//!   and disk packings written as GSD (HOOMD schema, float32 overlap-free).
+//! - [`containers`]: the names of the billiards containers.
+
+pub mod containers;
+pub mod gsd_export;
+pub mod gsd_frame;
+pub mod packing_json;
+pub mod shape_file;
