@@ -114,14 +114,13 @@ def test_the_python_search_is_the_command_s_search():
 
 def test_shape_files_read_as_the_command_reads_them():
     binary = densest_binary()
-    for path in sorted((ROOT / "shapes").glob("*.toml")):
-        try:
-            shape = densest.Shape.from_file(path)
-        except (ValueError, KeyError) as e:  # spiked shapes and k_prime are for the command
-            assert "spikes" in str(e) or "k_prime" in str(e), (path, e)
-            continue
+    for path in sorted((ROOT / "shapes").glob("*.toml")):  # spiked shapes and k_prime included
+        shape = densest.Shape.from_file(path)
         out = subprocess.run([binary, "shape", str(path), "--json"], capture_output=True, text=True, check=True)
-        assert abs(shape.area - json.loads(out.stdout)["area"]) < 1e-12 * shape.area, path
+        assert shape.area == json.loads(out.stdout)["area"], path
+    out = subprocess.run([binary, "shape", "shapes/moon.toml", "--set", "k=0.3", "--json"], cwd=ROOT,
+                         capture_output=True, text=True, check=True)
+    assert densest.Shape.from_file(ROOT / "shapes/moon.toml", k=0.3).area == json.loads(out.stdout)["area"]
 
 
 def test_a_packing_file_round_trips_and_keeps_unknown_keys():
