@@ -36,6 +36,17 @@ pub mod shape_file {
             .with_context(|| format!("{}: cannot read the shape file", path.display()))?;
         parse_shape(&text, path, sets)
     }
+
+    /// Builds a shape file from its text, applying `--set` overrides; a
+    /// shape whose parameters were set takes the seed tables' entry for the
+    /// new values as its reference (the file's names its own parameters).
+    pub fn parse_shape(text: &str, path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
+        let mut shape = densest::formats::shape_file::parse_shape(text, path, sets)?;
+        if !sets.is_empty() {
+            shape.reference = crate::reference::lookup(&shape.family, &shape.params)?.map(|e| e.id);
+        }
+        Ok(shape)
+    }
 }
 
 /// Packing files ([`densest::formats::packing_json`]), read from the disk,

@@ -491,12 +491,9 @@ pub fn shape_from_file(
         None => shape,
     };
     // The file's reference belongs to its own parameters: a shape whose
-    // parameters were set takes the tabulated entry of the new ones.
-    let reference = if sets.is_empty() {
-        file.reference.clone()
-    } else {
-        crate::reference::lookup(&family, &params)?.map(|e| e.id)
-    };
+    // parameters were set has none (the command looks one up by the new
+    // values).
+    let reference = if sets.is_empty() { file.reference.clone() } else { None };
     Ok(LoadedShape { shape, family, params, reference, source: file.source.clone() })
 }
 
