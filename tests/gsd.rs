@@ -79,14 +79,19 @@ fn shape_of(json: &serde_json::Value) -> densest_shapes::Shape {
 /// describe (box `[Lx, Ly, Lz, xy, ..]`, positions, orientations as turns
 /// about z), re-read and checked with the exact predicate.
 fn float32_overlaps(f: &GsdFile, shape: &densest_shapes::Shape) -> usize {
+    float32_overlaps_at(f, 0, shape)
+}
+
+/// [`float32_overlaps`] of frame `frame` (every chunk read from that frame).
+fn float32_overlaps_at(f: &GsdFile, frame: u64, shape: &densest_shapes::Shape) -> usize {
     use densest_shapes::Vec2;
-    let bx: Vec<f32> = f.iter_scalars(0, "configuration/box").unwrap().collect();
+    let bx: Vec<f32> = f.iter_scalars(frame, "configuration/box").unwrap().collect();
     let [lx, ly, lz, xy, ..] = [bx[0], bx[1], bx[2], bx[3]].map(f64::from);
     assert_eq!(lz, 0.0, "a 2D box has Lz = 0");
     let lattice = nalgebra::Matrix2::new(lx, xy * ly, 0.0, ly);
     let inv = lattice.try_inverse().unwrap();
-    let pos: Vec<[f32; 3]> = f.iter_arrays(0, "particles/position").unwrap().collect();
-    let quat: Vec<[f32; 4]> = f.iter_arrays(0, "particles/orientation").unwrap().collect();
+    let pos: Vec<[f32; 3]> = f.iter_arrays(frame, "particles/position").unwrap().collect();
+    let quat: Vec<[f32; 4]> = f.iter_arrays(frame, "particles/orientation").unwrap().collect();
     let packing = densest_asc::Packing {
         lattice,
         frac: pos.iter().map(|p| inv * Vec2::new(f64::from(p[0]), f64::from(p[1]))).collect(),
@@ -260,4 +265,117 @@ fn a_float32_gsd_frame_from_another_program_starts_a_run() {
         phi > stated - 1e-4,
         "the float32 start is the jammed packing, scaled by ~1e-7: {phi} vs {stated}"
     );
+}
+
+#[test]
+fn a_run_writes_its_best_seeds_compression_as_a_trajectory() {
+    // A short pentagon search at N = 1 and 2: the double lattice at N = 2,
+    // whose seeds also quench supercells of the best N = 1 packing, wins.
+    let dir = root().join("target/test-gsd/trajectory");
+    std::fs::create_dir_all(&dir).unwrap();
+    let run_file = dir.join("pentagon_short.toml");
+    std::fs::write(
+        &run_file,
+        format!(
+            "shape = \"{}\"\nbasis = 2\nseeds = 2\nquenches = 2\nstart_density = 0.3\n[main]\nmax_cycles = 300\n",
+            root().join("shapes/pentagon.toml").display()
+        ),
+    )
+    .unwrap();
+    let (single, traj) = (dir.join("single.gsd"), dir.join("trajectory.gsd"));
+    let run = |out: &str, gsd: &std::path::Path, extra: &[&str]| -> serde_json::Value {
+        let out = dir.join(out);
+        let mut args = vec!["run", run_file.to_str().unwrap(), "--out", out.to_str().unwrap()];
+        args.extend(["--gsd", gsd.to_str().unwrap(), "--json"]);
+        args.extend(extra);
+        let run = densest(&args);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        serde_json::from_slice(&run.stdout).unwrap()
+    };
+    let alone = run("single", &single, &[]);
+    let every = 40;
+    let with = run("trajectory", &traj, &["--trajectory", &every.to_string()]);
+    assert_eq!(alone["best"], with["best"], "the same search either way");
+    let best = &with["best"];
+    assert_eq!(best["basis"], 2, "{best}");
+    let cycles = with["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["seed"] == best["seed"] && r["basis"] == best["basis"])
+        .unwrap()["cycles"]
+        .as_u64()
+        .unwrap();
+    let f = GsdFile::open(&traj, Mode::Read).unwrap();
+    let frames = f.n_frames();
+    assert!(frames > 1, "{frames} frames");
+    // A frame every 40 cycles, then the best packing.
+    assert!((frames as i64 - 1 - (cycles / every) as i64).abs() <= 1, "{frames} frames for {cycles} cycles");
+    let shape = shape_of(best);
+    let area_per_particle = |k: u64| {
+        let bx: Vec<f32> = f.iter_scalars(k, "configuration/box").unwrap().collect();
+        let n: Vec<u32> = f.iter_scalars(k, "particles/N").unwrap().collect();
+        f64::from(bx[0]) * f64::from(bx[1]) / f64::from(n[0])
+    };
+    let mut steps = Vec::new();
+    for k in 0..frames {
+        let bx: Vec<f32> = f.iter_scalars(k, "configuration/box").unwrap().collect();
+        assert_eq!(bx[2], 0.0, "frame {k}: Lz = 0");
+        assert_eq!(float32_overlaps_at(&f, k, &shape), 0, "frame {k}: the float32 values overlap");
+        let step: Vec<u64> = f.iter_scalars(k, "configuration/step").unwrap().collect();
+        let cycle: Vec<u64> = f.iter_scalars(k, "log/densest/cycle").unwrap().collect();
+        assert_eq!(step, cycle, "frame {k}");
+        steps.push(step[0]);
+        let phi: Vec<f64> = f.iter_scalars(k, "log/densest/phi").unwrap().collect();
+        assert!(phi[0] > 0.0 && phi[0] <= best["phi"].as_f64().unwrap(), "frame {k}: φ {}", phi[0]);
+    }
+    assert!(steps.windows(2).all(|w| w[0] < w[1]), "{steps:?}");
+    assert_eq!(steps[0], every);
+    assert_eq!(*steps.last().unwrap(), cycles);
+    assert!(area_per_particle(0) > area_per_particle(frames - 1), "the box shrinks");
+    // The last frame is the one-frame export.
+    let last = frames - 1;
+    let g = GsdFile::open(&single, Mode::Read).unwrap();
+    assert_eq!(g.n_frames(), 1);
+    assert_eq!(f.read_string(last, "log/densest/phase").unwrap(), "final");
+    assert_eq!(
+        f.read_string(last, "log/densest/packing_json").unwrap(),
+        g.read_string(0, "log/densest/packing_json").unwrap()
+    );
+    let f32s = |h: &GsdFile, k: u64, name: &str| -> Vec<f32> { h.iter_scalars(k, name).unwrap().collect() };
+    let f64s = |h: &GsdFile, k: u64, name: &str| -> Vec<f64> { h.iter_scalars(k, name).unwrap().collect() };
+    assert_eq!(f32s(&f, last, "configuration/box"), f32s(&g, 0, "configuration/box"));
+    for name in ["log/densest/theta_f64", "log/densest/rotation", "log/densest/scale", "log/densest/phi"] {
+        assert_eq!(f64s(&f, last, name), f64s(&g, 0, name), "{name}");
+    }
+    let rows3 =
+        |h: &GsdFile, k: u64| -> Vec<[f32; 3]> { h.iter_arrays(k, "particles/position").unwrap().collect() };
+    let rows4 = |h: &GsdFile, k: u64| -> Vec<[f32; 4]> {
+        h.iter_arrays(k, "particles/orientation").unwrap().collect()
+    };
+    let rows2 =
+        |h: &GsdFile, k: u64, name: &str| -> Vec<[f64; 2]> { h.iter_arrays(k, name).unwrap().collect() };
+    assert_eq!(rows3(&f, last), rows3(&g, 0));
+    assert_eq!(rows4(&f, last), rows4(&g, 0));
+    for name in ["log/densest/box_f64", "log/densest/position_f64"] {
+        assert_eq!(rows2(&f, last, name), rows2(&g, 0, name), "{name}");
+    }
+    let shapes =
+        |h: &GsdFile| -> Vec<[i8; 65_536]> { h.iter_arrays(0, "particles/type_shapes").unwrap().collect() };
+    assert!(shapes(&f) == shapes(&g), "the same particles/type_shapes");
+    // The trajectory starts a run and verifies as its best packing.
+    let verify = densest(&["verify", traj.to_str().unwrap()]);
+    assert!(verify.status.success(), "{}", String::from_utf8_lossy(&verify.stdout));
+}
+
+#[test]
+fn a_trajectory_needs_a_gsd_file_and_a_positive_period() {
+    for args in [vec!["--trajectory", "10"], vec!["--gsd", "target/test-gsd/x.gsd", "--trajectory", "0"]] {
+        let mut all = vec!["run", "tests/inputs/octagon_short.toml", "--out", "target/test-out/traj-bad"];
+        all.extend(&args);
+        let run = densest(&all);
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("--trajectory") || err.contains("--gsd"), "{args:?}: {err}");
+    }
 }

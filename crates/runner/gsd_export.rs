@@ -14,11 +14,16 @@
 //! Beside the float32 chunks the exact, unscaled f64 values are kept under
 //! `log/`: `log/densest/box_f64` (the rotated lattice rows), `position_f64`,
 //! `theta_f64`, the rotation applied, and the whole packing JSON.
+//!
+//! A trajectory ([`write_trajectory`]) is several such frames, the final
+//! packing last: each frame has its own box, rotation and scale, and the
+//! dimensions, type and shape are written in the first frame only (the
+//! HOOMD schema's readers take them from there).
 
 use crate::input::gsd_frame::Float32Frame;
 use crate::input::packing_file::PackingJson;
 use anyhow::{Context, Result, anyhow, bail};
-use densest_asc::Neighbourhood;
+use densest_asc::{Neighbourhood, Packing, Phase};
 use densest_shapes::{Edge, Motion, Shape, Vec2, overlaps};
 use hoomd_gsd::file_layer::GsdFile;
 use std::f64::consts::PI;
@@ -75,43 +80,67 @@ pub fn display_polygon(shape: &Shape) -> Vec<[f64; 2]> {
 /// box and positions are scaled out by [`overlap_free_scale`] so that the
 /// float32 values themselves are overlap-free under the exact predicate.
 pub fn write(path: &Path, json: &PackingJson, shape: &Shape) -> Result<()> {
+    write_frames(path, json, shape, None)
+}
+
+/// One packing a search visited, for a trajectory.
+pub struct TrajectoryFrame {
+    /// The packing.
+    pub packing: Packing,
+    /// Cycles of the search so far (all phases).
+    pub cycle: u64,
+    /// The part of the schedule it was taken in.
+    pub phase: Phase,
+}
+
+/// The compression of one seed: packings it visited, in order, and the
+/// cycles its whole search ran.
+pub struct Trajectory {
+    /// The frames before the final packing.
+    pub frames: Vec<TrajectoryFrame>,
+    /// Cycles of the whole search (the final packing's `log/densest/cycle`).
+    pub cycles: u64,
+}
+
+/// Writes `trajectory`'s frames, then `json`'s packing as the last frame
+/// (the frame [`write`] writes alone), to `path` as one GSD file,
+/// atomically. Every frame has its own box, rotation and overlap-free
+/// scale, its `configuration/step` and `log/densest/cycle` are the
+/// search's cycles so far, `log/densest/phase` names the part of the
+/// schedule, and `log/densest/phi` is its density; `log/densest/packing_json`
+/// is `null` in every frame but the last.
+pub fn write_trajectory(
+    path: &Path,
+    json: &PackingJson,
+    shape: &Shape,
+    trajectory: &Trajectory,
+) -> Result<()> {
+    write_frames(path, json, shape, Some(trajectory))
+}
+
+/// [`write`] (`trajectory` `None`) or [`write_trajectory`].
+fn write_frames(
+    path: &Path,
+    json: &PackingJson,
+    shape: &Shape,
+    trajectory: Option<&Trajectory>,
+) -> Result<()> {
     let name = path.display().to_string();
-    let [mut a, mut b] = json.lattice.map(|r| Vec2::new(r[0], r[1]));
-    if a.perp(&b) < 0.0 {
-        std::mem::swap(&mut a, &mut b);
-    }
-    // Rotate so that a lies along +x; b then has positive y.
-    let rotation = -a.y.atan2(a.x);
-    let turn = Motion::from_angle(rotation, Vec2::zeros());
-    let rot = |v: Vec2| turn.rotate(v);
-    let (a, b) = (Vec2::new(a.norm(), 0.0), rot(b));
-    let (lx, ly) = (a.x, b.y);
-    if !(lx > 0.0 && ly > 0.0) {
-        bail!("{name}: the packing's lattice has no area");
-    }
-    let xy = b.x / ly;
-    let mut positions = Vec::new();
-    let mut thetas = Vec::new();
-    for p in &json.particles {
-        // Fractional coordinates in the rotated box, wrapped to [-1/2, 1/2).
-        let q = rot(Vec2::new(p.x, p.y));
-        let f2 = q.y / ly;
-        let f1 = (q.x - f2 * b.x) / lx;
-        let (f1, f2) = (f1 - (f1 + 0.5).floor(), f2 - (f2 + 0.5).floor());
-        positions.push([f1 * lx + f2 * b.x, f2 * ly]);
-        thetas.push(p.theta + rotation);
-    }
-    let frame_at = |scale: f64| Float32Frame {
-        box_: [scale * lx, scale * ly, 0.0, xy, 0.0, 0.0].map(|v| v as f32),
-        position: positions.iter().map(|p| [(scale * p[0]) as f32, (scale * p[1]) as f32, 0.0]).collect(),
-        orientation: thetas
-            .iter()
-            .map(|t| [(t / 2.0).cos() as f32, 0.0, 0.0, (t / 2.0).sin() as f32])
-            .collect(),
-    };
-    let (scale, unscaled_overlaps) =
-        overlap_free_scale(|s| overlapping_pairs(shape, &frame_at(s))).map_err(|e| anyhow!("{name}: {e}"))?;
-    let frame = frame_at(scale);
+    let [a, b] = json.lattice.map(|r| Vec2::new(r[0], r[1]));
+    let last =
+        PolygonFrame::new([a, b], json.particles.iter().map(|p| (Vec2::new(p.x, p.y), p.theta)), shape)
+            .map_err(|e| anyhow!("{name}: {e}"))?;
+    let frames = trajectory.map_or(&[][..], |t| &t.frames[..]);
+    let visited = frames
+        .iter()
+        .map(|t| {
+            let p = &t.packing;
+            let l = p.lattice;
+            let lattice = [Vec2::new(l[(0, 0)], l[(1, 0)]), Vec2::new(l[(0, 1)], l[(1, 1)])];
+            PolygonFrame::new(lattice, (0..p.len()).map(|i| (p.position(i), p.angle[i])), shape)
+                .map_err(|e| anyhow!("{name}: the trajectory's frame at cycle {}: {e}", t.cycle))
+        })
+        .collect::<Result<Vec<_>>>()?;
     let vertices = display_polygon(shape);
     let type_shape = serde_json::json!({"type": "Polygon", "rounding_radius": 0.0, "vertices": vertices});
     let shape_text = type_shape.to_string();
@@ -120,26 +149,139 @@ pub fn write(path: &Path, json: &PackingJson, shape: &Shape) -> Result<()> {
     }
     let packing_text = serde_json::to_string(json)?;
     write_atomic_gsd(path, |f| {
-        let n = u32::try_from(positions.len()).map_err(|_| anyhow!("too many particles"))?;
-        f.write_scalars("configuration/step", [0u64])?;
-        f.write_scalars("configuration/dimensions", [2u8])?;
-        f.write_scalars("configuration/box", frame.box_)?;
-        f.write_scalars("particles/N", [n])?;
-        f.write_arrays("particles/types", [padded::<64>(&json.shape.family)?])?;
-        f.write_arrays("particles/type_shapes", [padded::<SHAPE_ROW>(&shape_text)?])?;
-        f.write_scalars("particles/typeid", positions.iter().map(|_| 0u32))?;
-        f.write_arrays("particles/position", frame.position.iter().copied())?;
-        f.write_arrays("particles/orientation", frame.orientation.iter().copied())?;
-        f.write_arrays("log/densest/box_f64", [[a.x, a.y], [b.x, b.y]])?;
-        f.write_arrays("log/densest/position_f64", positions.iter().copied())?;
-        f.write_scalars("log/densest/theta_f64", thetas.iter().copied())?;
-        f.write_scalars("log/densest/rotation", [rotation])?;
-        f.write_scalars("log/densest/scale", [scale])?;
-        f.write_scalars("log/densest/unscaled_float32_overlaps", [unscaled_overlaps as u64])?;
-        f.write_scalars("log/densest/phi", [json.phi])?;
+        for (k, (frame, t)) in visited.iter().zip(frames).enumerate() {
+            if k == 0 {
+                write_type_chunks(f, &json.shape.family, &shape_text)?;
+            }
+            frame.write_chunks(f, t.cycle, t.packing.density(shape.area()))?;
+            f.write_scalars("log/densest/cycle", [t.cycle])?;
+            f.write_string("log/densest/phase", phase_name(t.phase))?;
+            // gsd.hoomd cannot read a frame that lacks a string log chunk
+            // another frame has (nor an empty one), so every frame has the
+            // packing JSON: `null` before the last one.
+            f.write_string("log/densest/packing_json", "null")?;
+            f.end_frame()?;
+        }
+        if visited.is_empty() {
+            write_type_chunks(f, &json.shape.family, &shape_text)?;
+        }
+        let cycles = trajectory.map_or(0, |t| t.cycles);
+        last.write_chunks(f, cycles, json.phi)?;
+        if trajectory.is_some() {
+            f.write_scalars("log/densest/cycle", [cycles])?;
+            f.write_string("log/densest/phase", "final")?;
+        }
         f.write_string("log/densest/packing_json", &packing_text)?;
+        f.end_frame()?;
         Ok(())
     })
+}
+
+/// The chunks of the first frame that every later one inherits: the
+/// dimensions and the particle type with its shape.
+fn write_type_chunks(f: &mut GsdFile, family: &str, shape_text: &str) -> Result<()> {
+    f.write_scalars("configuration/dimensions", [2u8])?;
+    f.write_arrays("particles/types", [padded::<64>(family)?])?;
+    f.write_arrays("particles/type_shapes", [padded::<SHAPE_ROW>(shape_text)?])?;
+    Ok(())
+}
+
+/// The name of a schedule part in `log/densest/phase`.
+fn phase_name(phase: Phase) -> &'static str {
+    match phase {
+        Phase::Quench => "quench",
+        Phase::Main => "main",
+        Phase::FineTune => "fine_tune",
+        Phase::Polish => "polish",
+    }
+}
+
+/// One packing as a GSD frame: turned so that its first lattice vector
+/// lies along +x, the exact values and the float32 ones scaled out to be
+/// overlap-free.
+struct PolygonFrame {
+    /// The turned lattice vectors (`a` along +x, `b` above it).
+    a: Vec2,
+    b: Vec2,
+    /// The turn applied, radians.
+    rotation: f64,
+    /// Centroids in the turned box, wrapped to it.
+    positions: Vec<[f64; 2]>,
+    /// Angles after the turn.
+    thetas: Vec<f64>,
+    /// The scale of the float32 values, and the overlapping pairs without it.
+    scale: f64,
+    unscaled_overlaps: usize,
+    /// The float32 values at that scale.
+    float32: Float32Frame,
+}
+
+impl PolygonFrame {
+    /// The frame of the packing with lattice vectors `lattice` and
+    /// particles `(centroid, angle)`.
+    fn new(
+        lattice: [Vec2; 2],
+        particles: impl Iterator<Item = (Vec2, f64)>,
+        shape: &Shape,
+    ) -> Result<PolygonFrame> {
+        let [mut a, mut b] = lattice;
+        if a.perp(&b) < 0.0 {
+            std::mem::swap(&mut a, &mut b);
+        }
+        // Rotate so that a lies along +x; b then has positive y.
+        let rotation = -a.y.atan2(a.x);
+        let turn = Motion::from_angle(rotation, Vec2::zeros());
+        let rot = |v: Vec2| turn.rotate(v);
+        let (a, b) = (Vec2::new(a.norm(), 0.0), rot(b));
+        let (lx, ly) = (a.x, b.y);
+        if !(lx > 0.0 && ly > 0.0) {
+            bail!("the packing's lattice has no area");
+        }
+        let xy = b.x / ly;
+        let mut positions = Vec::new();
+        let mut thetas = Vec::new();
+        for (p, theta) in particles {
+            // Fractional coordinates in the rotated box, wrapped to [-1/2, 1/2).
+            let q = rot(p);
+            let f2 = q.y / ly;
+            let f1 = (q.x - f2 * b.x) / lx;
+            let (f1, f2) = (f1 - (f1 + 0.5).floor(), f2 - (f2 + 0.5).floor());
+            positions.push([f1 * lx + f2 * b.x, f2 * ly]);
+            thetas.push(theta + rotation);
+        }
+        let frame_at = |scale: f64| Float32Frame {
+            box_: [scale * lx, scale * ly, 0.0, xy, 0.0, 0.0].map(|v| v as f32),
+            position: positions.iter().map(|p| [(scale * p[0]) as f32, (scale * p[1]) as f32, 0.0]).collect(),
+            orientation: thetas
+                .iter()
+                .map(|t| [(t / 2.0).cos() as f32, 0.0, 0.0, (t / 2.0).sin() as f32])
+                .collect(),
+        };
+        let (scale, unscaled_overlaps) = overlap_free_scale(|s| overlapping_pairs(shape, &frame_at(s)))?;
+        let float32 = frame_at(scale);
+        Ok(PolygonFrame { a, b, rotation, positions, thetas, scale, unscaled_overlaps, float32 })
+    }
+
+    /// Writes the chunks every frame has its own of: the step, box,
+    /// particles and the exact values with density `phi`.
+    fn write_chunks(&self, f: &mut GsdFile, step: u64, phi: f64) -> Result<()> {
+        let n = u32::try_from(self.positions.len()).map_err(|_| anyhow!("too many particles"))?;
+        let (a, b) = (self.a, self.b);
+        f.write_scalars("configuration/step", [step])?;
+        f.write_scalars("configuration/box", self.float32.box_)?;
+        f.write_scalars("particles/N", [n])?;
+        f.write_scalars("particles/typeid", self.positions.iter().map(|_| 0u32))?;
+        f.write_arrays("particles/position", self.float32.position.iter().copied())?;
+        f.write_arrays("particles/orientation", self.float32.orientation.iter().copied())?;
+        f.write_arrays("log/densest/box_f64", [[a.x, a.y], [b.x, b.y]])?;
+        f.write_arrays("log/densest/position_f64", self.positions.iter().copied())?;
+        f.write_scalars("log/densest/theta_f64", self.thetas.iter().copied())?;
+        f.write_scalars("log/densest/rotation", [self.rotation])?;
+        f.write_scalars("log/densest/scale", [self.scale])?;
+        f.write_scalars("log/densest/unscaled_float32_overlaps", [self.unscaled_overlaps as u64])?;
+        f.write_scalars("log/densest/phi", [phi])?;
+        Ok(())
+    }
 }
 
 /// Overlapping pairs (each unordered pair of images once) of the packing a
@@ -189,9 +331,9 @@ pub fn overlap_free_scale(mut overlaps: impl FnMut(f64) -> usize) -> Result<(f64
     Ok((hi, at_one))
 }
 
-/// Writes a one-frame HOOMD-schema GSD file through `chunks`, to a
-/// temporary name that is renamed into place.
-fn write_atomic_gsd(path: &Path, chunks: impl FnOnce(&mut GsdFile) -> Result<()>) -> Result<()> {
+/// Writes a HOOMD-schema GSD file through `frames` (which ends each frame
+/// it writes), to a temporary name that is renamed into place.
+fn write_atomic_gsd(path: &Path, frames: impl FnOnce(&mut GsdFile) -> Result<()>) -> Result<()> {
     let name = path.display().to_string();
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create directory", dir.display()))?;
@@ -200,8 +342,7 @@ fn write_atomic_gsd(path: &Path, chunks: impl FnOnce(&mut GsdFile) -> Result<()>
     let result = (|| -> Result<()> {
         let version = env!("CARGO_PKG_VERSION");
         let mut f = GsdFile::create(&tmp, &format!("densest {version}"), "hoomd", (1, 4))?;
-        chunks(&mut f)?;
-        f.end_frame()?;
+        frames(&mut f)?;
         f.sync_all()?;
         Ok(())
     })();

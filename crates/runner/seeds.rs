@@ -159,7 +159,7 @@ impl SeedObserver<'_> {
 }
 
 impl Observer for SeedObserver<'_> {
-    fn cycle(&mut self, p: &Progress) -> Control {
+    fn cycle(&mut self, p: &Progress<'_>) -> Control {
         if stop_requested() {
             return Control::Stop;
         }
@@ -195,6 +195,35 @@ pub struct AscTask {
     pub starts: Vec<Packing>,
 }
 
+/// The search `task` runs with the plan's shape and schedule: from `start`
+/// if given, else from random starts and the task's own starts.
+fn seed_search<'a>(plan: &'a RunPlan, start: Option<&Packing>, task: AscTask) -> SeedSearch<'a> {
+    let shape = &plan.shape.shape;
+    match start {
+        Some(p) => SeedSearch::from_start(shape, p.clone(), &plan.schedule),
+        None => SeedSearch::from_random_with_starts(
+            shape,
+            task.basis,
+            plan.start_density,
+            &plan.schedule,
+            task.starts,
+        ),
+    }
+}
+
+/// Runs `task` whole on this thread with `observer`: the search
+/// [`run_asc_tasks`] runs for it, move for move (its result depends only
+/// on the task), so a result can be replayed to watch its packings.
+pub fn replay_asc_task(
+    plan: &RunPlan,
+    start: Option<&Packing>,
+    task: AscTask,
+    observer: &mut impl Observer,
+) -> Outcome {
+    let mut rng = ChaCha8Rng::seed_from_u64(task.seed);
+    seed_search(plan, start, task).run(&mut rng, observer)
+}
+
 /// One seed between its slices.
 struct SeedTask<'a> {
     search: SeedSearch<'a>,
@@ -218,21 +247,10 @@ pub fn run_asc_tasks(
 ) -> Vec<SeedResult> {
     let shared = Mutex::new((0.0, 0));
     let started = Instant::now();
-    let shape = &plan.shape.shape;
     let labels: Vec<(u64, usize)> = tasks.iter().map(|t| (t.seed, t.basis)).collect();
     let tasks: Vec<Mutex<SeedTask<'_>>> = tasks
         .into_iter()
         .map(|task| {
-            let search = match start {
-                Some(p) => SeedSearch::from_start(shape, p.clone(), &plan.schedule),
-                None => SeedSearch::from_random_with_starts(
-                    shape,
-                    task.basis,
-                    plan.start_density,
-                    &plan.schedule,
-                    task.starts,
-                ),
-            };
             let observer = SeedObserver {
                 bar,
                 shared: &shared,
@@ -243,7 +261,8 @@ pub fn run_asc_tasks(
                 slice_started: started,
                 trial_moves: 0,
             };
-            Mutex::new(SeedTask { search, rng: ChaCha8Rng::seed_from_u64(task.seed), observer })
+            let rng = ChaCha8Rng::seed_from_u64(task.seed);
+            Mutex::new(SeedTask { search: seed_search(plan, start, task), rng, observer })
         })
         .collect();
     // Tasks waiting for a thread, by (trial movements, index).

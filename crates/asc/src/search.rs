@@ -147,7 +147,7 @@ pub enum Phase {
 
 /// What the observer sees after each cycle.
 #[derive(Clone, Copy, Debug)]
-pub struct Progress {
+pub struct Progress<'a> {
     /// Current phase.
     pub phase: Phase,
     /// Cycle number within the phase.
@@ -160,6 +160,9 @@ pub struct Progress {
     pub best_phi: f64,
     /// Trial particle movements so far (all phases).
     pub trial_moves: u64,
+    /// The packing after the cycle: the one being compressed, or in
+    /// polishing the polished candidate of the best packing.
+    pub packing: &'a Packing,
 }
 
 /// Whether to go on.
@@ -174,14 +177,14 @@ pub enum Control {
 /// Receives progress; the library itself never prints.
 pub trait Observer {
     /// Called after every cycle.
-    fn cycle(&mut self, progress: &Progress) -> Control;
+    fn cycle(&mut self, progress: &Progress<'_>) -> Control;
 }
 
 /// An observer that never stops the run.
 pub struct Silent;
 
 impl Observer for Silent {
-    fn cycle(&mut self, _: &Progress) -> Control {
+    fn cycle(&mut self, _: &Progress<'_>) -> Control {
         Control::Continue
     }
 }
@@ -623,6 +626,7 @@ impl<'a> Search<'a> {
                 phi,
                 best_phi: best_all,
                 trial_moves: moves,
+                packing: p,
             };
             stopped = observer.cycle(&progress) == Control::Stop;
             !stopped
@@ -681,6 +685,7 @@ impl<'a> Search<'a> {
             phi,
             best_phi: self.best_phi_all,
             trial_moves: self.trial_moves,
+            packing: &self.packing,
         };
         if observer.cycle(&progress) == Control::Stop {
             return StageStatus::Stopped;

@@ -1,4 +1,5 @@
-//! `densest run FILE [--basis N|N,M,..|A-B] [--seeds S] [--set key=value] [--out DIR] [--json]`.
+//! `densest run FILE [--basis N|N,M,..|A-B] [--seeds S] [--set key=value] [--out DIR] [--json]
+//! [--gsd OUT.gsd [--trajectory CYCLES]]`.
 //!
 //! Searches every seed at every basis size of the plan (a bare shape file:
 //! N = 1…6; see [`crate::input::run_file`] for which sizes a run file and
@@ -6,17 +7,19 @@
 //! depend on the thread count, and reports the densest packing over all
 //! sizes with one table row per size. SIGINT (Ctrl-C) or SIGTERM stops
 //! every seed and still writes the best packing so far, marked as
-//! interrupted; the exit code is then 130 or 143.
+//! interrupted; the exit code is then 130 or 143. `--trajectory` replays
+//! the best result's seed after the search to record its compression.
 
 use crate::basis_sizes::{self, SizeBest, best_overall, size_bests};
+use crate::gsd_export::{self, Trajectory, TrajectoryFrame};
 use crate::input::packing_file::PackingJson;
-use crate::input::run_file::{load_start, plan, settings_json, start_particles};
+use crate::input::run_file::{RunPlan, load_start, plan, settings_json, start_particles};
 use crate::output::{self, write_packing};
 use crate::reference;
-use crate::seeds::{self, Bar, SeedResult};
+use crate::seeds::{self, AscTask, Bar, SeedResult};
 use anyhow::{Result, bail};
 use clap::Args;
-use densest_asc::{Neighbourhood, Structure};
+use densest_asc::{Control, Neighbourhood, Observer, Packing, Phase, Progress, Structure, supercell_starts};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -50,6 +53,11 @@ pub struct RunArgs {
     /// Also write the best packing as a GSD file (HOOMD schema).
     #[arg(long, value_name = "FILE")]
     gsd: Option<PathBuf>,
+    /// With --gsd: write the compression of the best packing's seed as a
+    /// trajectory, a frame every CYCLES cycles and the best packing last
+    /// (the seed's search is run again, on one thread, after the search).
+    #[arg(long, value_name = "CYCLES", requires = "gsd", value_parser = clap::value_parser!(u64).range(1..))]
+    trajectory: Option<u64>,
     /// Skip the fine-tuning stage.
     #[arg(long)]
     no_fine_tune: bool,
@@ -113,7 +121,24 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     json.settings = Some(settings_json(&plan));
     // A failed write still reports what was found, then the error.
     let written = write_packing(&out_dir, &json, shape, &best.outcome.best).and_then(|()| match &args.gsd {
-        Some(gsd) => crate::gsd_export::write(gsd, &json, shape),
+        Some(gsd) => {
+            let trajectory = match args.trajectory {
+                Some(every) if !json.interrupted => replay(&plan, start.as_ref(), &results, best, every)?,
+                _ => None,
+            };
+            match &trajectory {
+                Some(trajectory) => gsd_export::write_trajectory(gsd, &json, shape, trajectory),
+                None => {
+                    if args.trajectory.is_some() {
+                        eprintln!(
+                            "densest: stopped before the trajectory was replayed; {} holds the best packing only",
+                            gsd.display()
+                        );
+                    }
+                    gsd_export::write(gsd, &json, shape)
+                }
+            }
+        }
         None => Ok(()),
     });
     if args.json {
@@ -173,7 +198,84 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             best.outcome.phi, best.basis, best.seed
         ))
     })?;
-    Ok(if json.interrupted { seeds::stopped_exit_code() } else { ExitCode::SUCCESS })
+    Ok(if json.interrupted || seeds::stop_requested() {
+        seeds::stopped_exit_code()
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// Runs the best result's search again (its seed at its basis size, from
+/// the same start or supercell starts) recording a frame every `every`
+/// cycles; `None` when a stop request ends the replay. A replay that does
+/// not end at the result's density is an error.
+fn replay(
+    plan: &RunPlan,
+    start: Option<&Packing>,
+    results: &[SeedResult],
+    best: &SeedResult,
+    every: u64,
+) -> Result<Option<Trajectory>> {
+    let n = best.basis;
+    // The best packings of the smaller sizes, as the search gave them to size n.
+    let bests: Vec<(usize, Packing)> = basis_sizes::best_per_size(results)
+        .into_iter()
+        .filter(|r| r.basis < n)
+        .map(|r| (r.basis, r.outcome.best.clone()))
+        .collect();
+    let task = AscTask { seed: best.seed, basis: n, starts: supercell_starts(&bests, n) };
+    let bar = Bar::new(1, &format!("trajectory of seed {} at N = {n}", best.seed));
+    let mut recorder = Recorder { every, cycles: 0, frames: Vec::new(), bar: &bar };
+    let outcome = seeds::replay_asc_task(plan, start, task, &mut recorder);
+    bar.finish();
+    if outcome.interrupted {
+        return Ok(None);
+    }
+    if outcome.phi != best.outcome.phi || recorder.cycles != outcome.cycles as u64 {
+        bail!(
+            "internal error: the replay of seed {} at N = {n} ended at φ = {:.15} after {} cycles, not at φ = {:.15} \
+             after {}; please report this",
+            best.seed,
+            outcome.phi,
+            recorder.cycles,
+            best.outcome.phi,
+            best.outcome.cycles
+        );
+    }
+    Ok(Some(Trajectory { frames: recorder.frames, cycles: recorder.cycles }))
+}
+
+/// Observer of a replay: keeps the packing of every `every`-th search
+/// cycle (polishing steps are not cycles) and watches the stop flag.
+struct Recorder<'a> {
+    every: u64,
+    /// Search cycles so far.
+    cycles: u64,
+    frames: Vec<TrajectoryFrame>,
+    bar: &'a Bar,
+}
+
+impl Observer for Recorder<'_> {
+    fn cycle(&mut self, p: &Progress<'_>) -> Control {
+        if seeds::stop_requested() {
+            return Control::Stop;
+        }
+        if p.phase == Phase::Polish {
+            return Control::Continue;
+        }
+        self.cycles += 1;
+        if self.cycles.is_multiple_of(self.every) {
+            self.frames.push(TrajectoryFrame {
+                packing: p.packing.clone(),
+                cycle: self.cycles,
+                phase: p.phase,
+            });
+        }
+        if self.cycles.is_multiple_of(64) {
+            self.bar.message(format!("{} cycles, {} frames, φ {:.9}", self.cycles, self.frames.len(), p.phi));
+        }
+        Control::Continue
+    }
 }
 
 /// A structure in a few words: primitive basis, plane group, certificate.

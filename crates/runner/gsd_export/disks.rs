@@ -142,6 +142,7 @@ pub fn write_disks(path: &Path, container: Container, disks: &[Disk], phi: f64, 
         f.write_scalars("log/densest/unscaled_float32_overlaps", [unscaled as u64])?;
         f.write_scalars("log/densest/phi", [phi])?;
         f.write_string("log/densest/billiards_json", json)?;
+        f.end_frame()?;
         Ok(())
     })
 }
