@@ -196,21 +196,103 @@ fn a_billiards_packing_is_written_as_gsd_by_billiards_and_by_convert() {
     let pos: Vec<[f32; 3]> = f.iter_arrays(0, "particles/position").unwrap().collect();
     let d: Vec<f32> = f.iter_scalars(0, "particles/diameter").unwrap().collect();
     assert_eq!((pos.len(), d.len()), (40, 40));
-    let frame = densest_billiards::Frame {
+    assert_float32_disks_apart(&f, 0);
+}
+
+/// Asserts that no two float32 disks of `frame` (of a periodic container)
+/// overlap, minimum images in the float32 box.
+fn assert_float32_disks_apart(f: &GsdFile, frame: u64) {
+    let bx: Vec<f32> = f.iter_scalars(frame, "configuration/box").unwrap().collect();
+    let [lx, ly, xy] = [bx[0], bx[1], bx[3]].map(f64::from);
+    let pos: Vec<[f32; 3]> = f.iter_arrays(frame, "particles/position").unwrap().collect();
+    let d: Vec<f32> = f.iter_scalars(frame, "particles/diameter").unwrap().collect();
+    let cell = densest_billiards::Frame {
         origin: [0.0, 0.0],
         basis: [[lx, 0.0], [xy * ly, ly]],
         periodic: [true, true],
     };
-    for i in 0..40 {
-        for j in i + 1..40 {
-            let v = frame.min_image([
+    for i in 0..pos.len() {
+        for j in i + 1..pos.len() {
+            let v = cell.min_image([
                 f64::from(pos[j][0]) - f64::from(pos[i][0]),
                 f64::from(pos[j][1]) - f64::from(pos[i][1]),
             ]);
             let reach = 0.5 * (f64::from(d[i]) + f64::from(d[j]));
-            assert!(v[0].hypot(v[1]) >= reach * (1.0 - 1e-12), "float32 disks {i} and {j} overlap");
+            assert!(
+                v[0].hypot(v[1]) >= reach * (1.0 - 1e-12),
+                "frame {frame}: float32 disks {i} and {j} overlap"
+            );
         }
     }
+}
+
+#[test]
+fn billiards_writes_its_best_seeds_growth_as_a_trajectory() {
+    let dir = root().join("target/test-gsd/billiards-trajectory");
+    let (single, traj) = (dir.join("single.gsd"), dir.join("trajectory.gsd"));
+    let run = |gsd: &std::path::Path, extra: &[&str]| -> serde_json::Value {
+        let mut args =
+            vec!["billiards", "--container", "hexagon", "--n", "40", "--seeds", "1", "--restarts", "1"];
+        args.extend(["--window", "5000", "--gsd", gsd.to_str().unwrap(), "--json"]);
+        args.extend(extra);
+        let run = densest(&args);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        serde_json::from_slice(&run.stdout).unwrap()
+    };
+    let alone = run(&single, &[]);
+    let every = 4;
+    let with = run(&traj, &["--trajectory", &every.to_string()]);
+    let best = &with["best"];
+    assert_eq!(alone["best"]["disks"], best["disks"], "the same search either way");
+    let collisions = best["collisions"].as_u64().unwrap();
+    let runs = with["runs"][0]["run_phis"].as_array().unwrap().len() as i64;
+    let f = GsdFile::open(&traj, Mode::Read).unwrap();
+    let frames = f.n_frames();
+    assert!(frames > 1, "{frames} frames");
+    // A frame every 4 windows of 5000 collisions (a run may end within a
+    // window), then the best packing.
+    let windows = (collisions / 5000) as i64;
+    assert!(
+        (frames as i64 - 1 - windows / every).abs() <= runs,
+        "{frames} frames for {collisions} collisions in {runs} runs"
+    );
+    let mut steps = Vec::new();
+    for k in 0..frames {
+        let bx: Vec<f32> = f.iter_scalars(k, "configuration/box").unwrap().collect();
+        assert_eq!(bx[2], 0.0, "frame {k}: Lz = 0");
+        assert_float32_disks_apart(&f, k);
+        let step: Vec<u64> = f.iter_scalars(k, "configuration/step").unwrap().collect();
+        let logged: Vec<u64> = f.iter_scalars(k, "log/densest/collisions").unwrap().collect();
+        assert_eq!(step, logged, "frame {k}");
+        steps.push(step[0]);
+    }
+    assert!(steps.windows(2).all(|w| w[0] <= w[1]), "{steps:?}");
+    assert_eq!(*steps.last().unwrap(), collisions);
+    // The disks grow in the fixed periodic cell.
+    let diameter =
+        |k: u64| -> f32 { f.iter_scalars::<f32>(k, "particles/diameter").unwrap().next().unwrap() };
+    assert!(diameter(0) < diameter(frames - 1));
+    // The last frame is the one-frame export (the JSON differs in its timings).
+    let (last, g) = (frames - 1, GsdFile::open(&single, Mode::Read).unwrap());
+    let f32s = |h: &GsdFile, k: u64, name: &str| -> Vec<f32> { h.iter_scalars(k, name).unwrap().collect() };
+    let f64s = |h: &GsdFile, k: u64, name: &str| -> Vec<f64> { h.iter_scalars(k, name).unwrap().collect() };
+    for name in ["configuration/box", "particles/diameter"] {
+        assert_eq!(f32s(&f, last, name), f32s(&g, 0, name), "{name}");
+    }
+    for name in ["log/densest/box_f64", "log/densest/radius_f64", "log/densest/scale", "log/densest/phi"] {
+        assert_eq!(f64s(&f, last, name), f64s(&g, 0, name), "{name}");
+    }
+    let rows3 =
+        |h: &GsdFile, k: u64| -> Vec<[f32; 3]> { h.iter_arrays(k, "particles/position").unwrap().collect() };
+    assert_eq!(rows3(&f, last), rows3(&g, 0));
+    let rows2 = |h: &GsdFile, k: u64| -> Vec<[f64; 2]> {
+        h.iter_arrays(k, "log/densest/position_f64").unwrap().collect()
+    };
+    assert_eq!(rows2(&f, last), rows2(&g, 0));
+    let json: serde_json::Value =
+        serde_json::from_str(&f.read_string(last, "log/densest/billiards_json").unwrap()).unwrap();
+    assert_eq!(json["best"]["disks"], best["disks"]);
+    assert_eq!(f.read_string(0, "log/densest/billiards_json").unwrap(), "null");
 }
 
 #[test]

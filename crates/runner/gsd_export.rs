@@ -30,7 +30,7 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 mod disks;
-pub use disks::{billiards_packing, write_disks};
+pub use disks::{DiskTrajectory, DiskTrajectoryFrame, billiards_packing, write_disk_trajectory, write_disks};
 
 /// Width of one `particles/type_shapes` row (a null-padded JSON string).
 const SHAPE_ROW: usize = 65_536;

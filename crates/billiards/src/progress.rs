@@ -4,6 +4,7 @@
 use std::f64::consts::PI;
 
 use crate::container::Container;
+use crate::packing::Disk;
 use crate::window::FREEZE_PRESSURE;
 
 /// Progress report, once per window.
@@ -26,6 +27,12 @@ pub struct Progress {
 pub trait Observer {
     /// Called once per window; return `false` to stop the run.
     fn progress(&mut self, p: &Progress) -> bool;
+
+    /// Called after each window that [`Observer::progress`] let go on;
+    /// `disks()` gives the disks now (centres wrapped into the container's
+    /// frame, radii), for an observer that records configurations. Does
+    /// nothing by default.
+    fn window(&mut self, _p: &Progress, _disks: &dyn Fn() -> Vec<Disk>) {}
 }
 
 impl Observer for () {

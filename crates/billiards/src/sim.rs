@@ -20,7 +20,7 @@ use crate::calendar::{Calendar, Event, EventKind};
 use crate::cells::CellGrid;
 use crate::container::{Container, Frame};
 use crate::neighbours::{INDEX_BITS, INDEX_MASK, Neighbours, mirrored};
-use crate::packing::{Packing, StopReason};
+use crate::packing::{Disk, Packing, StopReason};
 use crate::params::{BilliardsError, Params, Start, check_memory};
 use crate::predict::{Boundary, next_event};
 use crate::progress::{Observer, Progress};
@@ -390,10 +390,18 @@ impl Simulation {
             if !observer.progress(&p) {
                 return Ok(StopReason::Observer);
             }
+            observer.window(&p, &|| self.disks());
             if self.schedule.jammed(growth) {
                 return Ok(StopReason::Jammed);
             }
         }
+    }
+
+    /// The disks now: centres wrapped into the frame, radii, in the
+    /// original numbering.
+    pub fn disks(&self) -> Vec<Disk> {
+        let (pos, s, r) = self.state();
+        pos.iter().zip(&s).map(|(p, s)| Disk { x: p[0], y: p[1], r: s * r }).collect()
     }
 
     /// Centres (wrapped into the frame), size factors and base radius now,

@@ -6,8 +6,10 @@
 //! whatever the thread count. A run file (`runs/billiards_*.toml`) holds the
 //! same options as the flags; flags given on the command line win. SIGINT
 //! or SIGTERM stops every seed where it is; the best packing so far is
-//! reported and written, marked as interrupted.
+//! reported and written, marked as interrupted. `--gsd OUT.gsd
+//! --trajectory WINDOWS` runs the best seed again to record its growth.
 
+use crate::gsd_export::{DiskTrajectory, DiskTrajectoryFrame, write_disk_trajectory, write_disks};
 use crate::input::billiards_file::{Options, Plan, plan};
 use crate::output::{prepare_dir, write_atomic};
 use crate::render::{self, disks};
@@ -15,8 +17,8 @@ use crate::seeds::{self, Bar, run_items};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use densest_billiards::{
-    ContactKind, Container, GrainThresholds, Grains, Observer, Packing, Progress, RateMeter, StopReason,
-    ladder_rate, search,
+    ContactKind, Container, Disk, GrainThresholds, Grains, Observer, Packing, Params, Progress, RateMeter,
+    StopReason, ladder_rate, search,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -49,6 +51,11 @@ pub struct BilliardsArgs {
     /// Write the best packing as a GSD file (HOOMD schema) here.
     #[arg(long, value_name = "OUT.gsd")]
     pub gsd: Option<PathBuf>,
+    /// With --gsd: write the growth of the best packing's seed as a
+    /// trajectory, a frame every WINDOWS windows of collisions (over all its
+    /// runs) and the best packing last (the seed is run again after the search).
+    #[arg(long, value_name = "WINDOWS", requires = "gsd", value_parser = clap::value_parser!(u64).range(1..))]
+    pub trajectory: Option<u64>,
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -402,7 +409,16 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
         }
     }
     // Written after the table is printed, so a failed write loses no result.
-    write_outputs(&args, &json, &best.packing, best.rate)?;
+    let trajectory = match args.trajectory {
+        Some(every) if args.gsd.is_some() && !interrupted => replay(&plan, best, every)?,
+        _ => None,
+    };
+    if args.trajectory.is_some() && trajectory.is_none() {
+        eprintln!(
+            "densest: stopped before the trajectory was replayed; the GSD file holds the best packing only"
+        );
+    }
+    write_outputs(&args, &json, &best.packing, best.rate, trajectory.as_ref())?;
     Ok(if interrupted { seeds::stopped_exit_code() } else { ExitCode::SUCCESS })
 }
 
@@ -416,10 +432,7 @@ fn seed_results(plan: &Plan, verbose: bool, bar: &Bar) -> Result<Vec<SeedResult>
         let meter = RateMeter::new(plan.params.container, plan.params.n);
         let runs = if plan.params.enlarge > 0.0 { 1 } else { 1 + plan.restarts.count };
         let mut rep = Reporter { seed, verbose, meter, bar, run: 1, runs, last_collisions: 0 };
-        let mut params = plan.params.clone();
-        if plan.ladder {
-            params.rate = ladder_rate(seed);
-        }
+        let params = seed_params(plan, seed);
         let found =
             search(&params, plan.restarts, &mut rng, &mut rep).with_context(|| format!("seed {seed}"))?;
         let elapsed_s = t.elapsed().as_secs_f64();
@@ -438,6 +451,81 @@ fn seed_results(plan: &Plan, verbose: bool, bar: &Bar) -> Result<Vec<SeedResult>
         })
     });
     results.into_iter().flatten().collect()
+}
+
+/// The parameters of seed `seed`'s search: the plan's, at the seed's
+/// rung of the rate ladder if the plan climbs it.
+fn seed_params(plan: &Plan, seed: u64) -> Params {
+    let mut params = plan.params.clone();
+    if plan.ladder {
+        params.rate = ladder_rate(seed);
+    }
+    params
+}
+
+/// Runs the best seed's search again, recording a frame every `every`
+/// windows; `None` when a stop request ends the replay. A replay that does
+/// not end at the seed's packing is an error.
+fn replay(plan: &Plan, best: &SeedResult, every: u64) -> Result<Option<DiskTrajectory>> {
+    let seed = best.seed;
+    let bar = Bar::new(1, &format!("trajectory of seed {seed}"));
+    let mut recorder =
+        DiskRecorder { every, windows: 0, run: 1, last: 0, before: 0, frames: Vec::new(), bar: &bar };
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let found = search(&seed_params(plan, seed), plan.restarts, &mut rng, &mut recorder)
+        .with_context(|| format!("the trajectory's replay of seed {seed}"))?;
+    bar.finish();
+    if seeds::stop_requested() {
+        return Ok(None);
+    }
+    if found.best.phi != best.packing.phi || found.collisions != best.packing.collisions {
+        bail!(
+            "internal error: the replay of seed {seed} ended at φ = {:.15} after {} collisions, not at φ = {:.15} \
+             after {}; please report this",
+            found.best.phi,
+            found.collisions,
+            best.packing.phi,
+            best.packing.collisions
+        );
+    }
+    let runs = found.run_phis.len() as u64;
+    Ok(Some(DiskTrajectory { frames: recorder.frames, collisions: found.collisions, runs }))
+}
+
+/// Observer of a replay: keeps the disks of every `every`-th window (over
+/// all runs of the seed) and watches the stop flag.
+struct DiskRecorder<'a> {
+    every: u64,
+    /// Windows so far.
+    windows: u64,
+    /// The run now (1: the random start), its collisions at the last
+    /// report, and the collisions of the runs before it.
+    run: u64,
+    last: u64,
+    before: u64,
+    frames: Vec<DiskTrajectoryFrame>,
+    bar: &'a Bar,
+}
+
+impl Observer for DiskRecorder<'_> {
+    fn progress(&mut self, p: &Progress) -> bool {
+        if p.collisions < self.last {
+            // A new run: the counter starts again.
+            self.run += 1;
+            self.before += self.last;
+        }
+        self.last = p.collisions;
+        self.windows += 1;
+        self.bar.message(format!("run {}: φ {:.9}, {} frames", self.run, p.phi, self.frames.len()));
+        !seeds::stop_requested()
+    }
+
+    fn window(&mut self, p: &Progress, disks: &dyn Fn() -> Vec<Disk>) {
+        if self.windows.is_multiple_of(self.every) {
+            let collisions = self.before + p.collisions;
+            self.frames.push(DiskTrajectoryFrame { disks: disks(), phi: p.phi, collisions, run: self.run });
+        }
+    }
 }
 
 /// The densest seed's result (the lowest seed among equals).
@@ -470,7 +558,13 @@ fn confidence(results: &[SeedResult], best: &Packing) -> Confidence {
 }
 
 /// Writes the files `--out`, `--svg` and `--gsd` ask for.
-fn write_outputs(args: &BilliardsArgs, json: &str, best: &Packing, rate: f64) -> Result<()> {
+fn write_outputs(
+    args: &BilliardsArgs,
+    json: &str,
+    best: &Packing,
+    rate: f64,
+    trajectory: Option<&DiskTrajectory>,
+) -> Result<()> {
     if let Some(dir) = &args.out {
         write_atomic(&dir.join("best.json"), json.as_bytes())?;
         let picture = disks::svg(best);
@@ -483,8 +577,10 @@ fn write_outputs(args: &BilliardsArgs, json: &str, best: &Packing, rate: f64) ->
     if let Some(path) = &args.svg {
         write_atomic(path, disks::svg(best).as_bytes())?;
     }
-    if let Some(path) = &args.gsd {
-        crate::gsd_export::write_disks(path, best.container, &best.disks, best.phi, json)?;
+    match (&args.gsd, trajectory) {
+        (Some(path), Some(t)) => write_disk_trajectory(path, best.container, &best.disks, best.phi, json, t)?,
+        (Some(path), None) => write_disks(path, best.container, &best.disks, best.phi, json)?,
+        (None, _) => {}
     }
     Ok(())
 }
