@@ -12,9 +12,11 @@ fn fresh_temp(name: &str) -> tempfile::TempDir {
     tempfile::Builder::new().prefix(&format!("densest-{name}-")).tempdir().unwrap()
 }
 
-/// Starts a long `densest` command, sends it `signal` after `after`, and
-/// returns its exit code.
-fn stop_with(signal: &str, args: &[&str], after: Duration) -> Option<i32> {
+/// Starts a long `densest` command, sends it `signal` after `after`
+/// (counted from when `ready` exists, if given: a path the command creates
+/// once it is under way, so a loaded machine's slow start cannot make the
+/// signal come first), and returns its exit code.
+fn stop_with(signal: &str, args: &[&str], ready: Option<&Path>, after: Duration) -> Option<i32> {
     let mut child = Command::new(env!("CARGO_BIN_EXE_densest"))
         .args(args)
         .current_dir(root())
@@ -22,6 +24,13 @@ fn stop_with(signal: &str, args: &[&str], after: Duration) -> Option<i32> {
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
+    if let Some(ready) = ready {
+        let waiting = std::time::Instant::now();
+        while !ready.exists() {
+            assert!(waiting.elapsed() < Duration::from_secs(120), "{} never appeared", ready.display());
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
     std::thread::sleep(after);
     let sent = Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap();
     assert!(sent.success());
@@ -34,7 +43,7 @@ fn sigterm_stops_a_run_and_still_writes_the_best_packing() {
     let dir = tmp.path();
     let out = dir.join("out");
     let args = ["run", "runs/crescent_k-0.5_N2.toml", "--out", out.to_str().unwrap()];
-    assert_eq!(stop_with("-TERM", &args, Duration::from_secs(2)), Some(143), "SIGTERM exits with 143");
+    assert_eq!(stop_with("-TERM", &args, None, Duration::from_secs(2)), Some(143), "SIGTERM exits with 143");
     let best = out.join("best.json");
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&best).unwrap()).unwrap();
     assert_eq!(v["interrupted"], true);
@@ -60,7 +69,7 @@ fn sigterm_stops_billiards_and_reports_the_state_so_far() {
         "--out",
         out.to_str().unwrap(),
     ];
-    assert_eq!(stop_with("-TERM", &args, Duration::from_secs(2)), Some(143));
+    assert_eq!(stop_with("-TERM", &args, None, Duration::from_secs(2)), Some(143));
     let v: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("best.json")).unwrap()).unwrap();
     assert_eq!(v["interrupted"], true);
@@ -169,7 +178,8 @@ fn sigint_stops_a_lattice_sweep_and_writes_the_points_so_far() {
         "--out",
         out.to_str().unwrap(),
     ];
-    assert_eq!(stop_with("-INT", &args, Duration::from_secs(1)), Some(130));
+    // The output directory is made just before the stop handler is installed.
+    assert_eq!(stop_with("-INT", &args, Some(&out), Duration::from_secs(1)), Some(130));
     let csv = std::fs::read_to_string(out.join("lattice.csv")).unwrap();
     let rows = csv.lines().count() - 1;
     assert!(rows > 0 && rows < 3_000_000, "{rows} rows");
@@ -182,7 +192,7 @@ fn sigterm_stops_a_sweep_leaving_the_cut_point_unfinished() {
     let dir = tmp.path();
     let out = dir.join("out");
     let args = ["sweep", "runs/sweep_table4_moons.toml", "--out", out.to_str().unwrap()];
-    assert_eq!(stop_with("-TERM", &args, Duration::from_secs(2)), Some(143));
+    assert_eq!(stop_with("-TERM", &args, None, Duration::from_secs(2)), Some(143));
     let cut: Vec<PathBuf> = std::fs::read_dir(out.join("workspace"))
         .unwrap()
         .map(|e| e.unwrap().path())
