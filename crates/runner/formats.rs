@@ -6,8 +6,10 @@
 //!   checks, and the packing it describes.
 //! - [`gsd_frame`]: GSD frames read as packings; [`gsd_export`]: packings
 //!   and disk packings written as GSD (HOOMD schema, float32 overlap-free).
+//! - [`billiards_json`]: the billiards result file.
 //! - [`containers`]: the names of the billiards containers.
 
+pub mod billiards_json;
 pub mod containers;
 pub mod gsd_export;
 pub mod gsd_frame;

@@ -1,23 +1,23 @@
 //! `densest.billiards`: packings of growing disks (densest-billiards) with
 //! the defaults, seeds and result JSON of `densest billiards`; the
 //! container's frame, the grain analysis and the GSD file of a result
-//! (written by the command's library). The command's plan
-//! (`input/billiards_file.rs`) and result JSON (`cmd/billiards.rs`) are
-//! parts of the command, not of its library, so they are mirrored here
-//! field for field.
+//! (written by the command's library). The result JSON is the library's
+//! (`densest::formats::billiards_json`); the command's plan
+//! (`input/billiards_file.rs`) is part of the command, not of its library,
+//! so it is mirrored here.
 
 use crate::value_error;
 use crate::watch::{Value, Watch, watched};
+use densest::formats::billiards_json::{self, SeedResult, grain_stats};
 use densest::formats::{containers, gsd_export};
 use densest_billiards::{
-    BilliardsError, ContactKind, Container, Disk, GrainThresholds, Grains, Observer, Packing, Params,
-    Progress, RateMeter, Restarts, Start, StopReason, find_grains, ladder_rate, search, start,
+    BilliardsError, Container, Disk, GrainThresholds, Observer, Params, Progress, RateMeter, Restarts, Start,
+    find_grains, ladder_rate, search, start,
 };
 use pyo3::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use serde::Serialize;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -41,9 +41,6 @@ const REGROW_FROM: f64 = 0.8;
 
 /// Most seeds of one run.
 const MAX_SEEDS: u64 = 100_000;
-
-/// Relative difference of density within which two packings count as the same.
-const SAME_PACKING: f64 = 1e-9;
 
 /// The container of a name and an optional aspect (torus and strip only),
 /// as run files and flags name it; the error names the argument.
@@ -181,115 +178,6 @@ fn plan(container: &str, o: &Options) -> PyResult<Plan> {
     })
 }
 
-#[derive(Serialize)]
-struct DiskOut {
-    x: f64,
-    y: f64,
-    r: f64,
-}
-
-#[derive(Serialize)]
-struct ContactOut {
-    i: usize,
-    j: Option<usize>,
-    wall: Option<usize>,
-    gap: f64,
-}
-
-#[derive(Serialize, Clone, Copy)]
-struct GrainsOut {
-    crystalline_fraction: f64,
-    grains: usize,
-    mean_size: f64,
-    largest: usize,
-    largest_fraction: f64,
-}
-
-#[derive(Serialize)]
-struct GrainDefinition {
-    neighbour_cutoff: f64,
-    min_neighbours: usize,
-    psi6_threshold: f64,
-    angle_deg: f64,
-    min_grain: usize,
-}
-
-#[derive(Serialize)]
-struct PackingOut {
-    phi: f64,
-    n: usize,
-    container: String,
-    aspect: Option<f64>,
-    seed: u64,
-    rate: f64,
-    disks: Vec<DiskOut>,
-    contacts: usize,
-    rattlers: usize,
-    rattler_ids: Vec<usize>,
-    contact_list: Vec<ContactOut>,
-    contact_tol: f64,
-    min_noncontact_gap: f64,
-    collisions: u64,
-    elapsed_s: f64,
-    polished: bool,
-    certified: Option<bool>,
-    phi_dynamics: f64,
-    stop: &'static str,
-    grains: GrainsOut,
-    effective_rate: Option<f64>,
-    heating: Option<f64>,
-}
-
-#[derive(Serialize)]
-struct RunOut {
-    seed: u64,
-    rate: f64,
-    phi: f64,
-    run_phis: Vec<f64>,
-    contacts: usize,
-    rattlers: usize,
-    collisions: u64,
-    elapsed_s: f64,
-    polished: bool,
-    grains: GrainsOut,
-    effective_rate: Option<f64>,
-    heating: Option<f64>,
-}
-
-#[derive(Serialize)]
-struct Confidence {
-    distinct_packings: usize,
-    seeds_at_best: usize,
-    seeds: usize,
-    runs: usize,
-    certified: Option<bool>,
-}
-
-/// The JSON `densest billiards --json` prints and writes as `best.json`.
-#[derive(Serialize)]
-struct Output {
-    best: PackingOut,
-    confidence: Confidence,
-    runs: Vec<RunOut>,
-    reference: Option<f64>,
-    elapsed_s: f64,
-    grain_definition: GrainDefinition,
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    interrupted: bool,
-}
-
-/// One seed's outcome.
-struct SeedResult {
-    seed: u64,
-    rate: f64,
-    packing: Packing,
-    run_phis: Vec<f64>,
-    elapsed_s: f64,
-    grains: GrainsOut,
-    effective_rate: Option<f64>,
-    heating: Option<f64>,
-}
-
 /// A seed's observer: measures the effective rate as the command does and
 /// posts each window's report to the watching thread.
 struct SeedObserver<'a> {
@@ -324,24 +212,6 @@ impl Observer for SeedObserver<'_> {
             ("seeds", Value::Int(self.seeds)),
         ]);
         true
-    }
-}
-
-fn grain_stats(g: &Grains) -> GrainsOut {
-    GrainsOut {
-        crystalline_fraction: g.crystalline_fraction(),
-        grains: g.sizes.len(),
-        mean_size: g.mean_size(),
-        largest: g.largest(),
-        largest_fraction: g.largest_fraction(),
-    }
-}
-
-fn stop_name(s: StopReason) -> &'static str {
-    match s {
-        StopReason::Jammed => "jammed",
-        StopReason::CollisionLimit => "collision limit",
-        StopReason::Observer => "observer",
     }
 }
 
@@ -380,60 +250,6 @@ fn run_seed(plan: &Plan, seed: u64, watch: &Watch, seeds_done: &AtomicU64) -> Re
         effective_rate,
         heating,
     })
-}
-
-fn packing_out(r: &SeedResult) -> PackingOut {
-    let p = &r.packing;
-    let aspect = match p.container {
-        Container::Torus { aspect } | Container::Strip { aspect } => Some(aspect),
-        _ => None,
-    };
-    PackingOut {
-        phi: p.phi,
-        n: p.disks.len(),
-        container: p.container.name().to_string(),
-        aspect,
-        seed: r.seed,
-        rate: r.rate,
-        disks: p.disks.iter().map(|d| DiskOut { x: d.x, y: d.y, r: d.r }).collect(),
-        contacts: p.contacts.len(),
-        rattlers: p.rattlers.len(),
-        rattler_ids: p.rattlers.clone(),
-        contact_list: p
-            .contacts
-            .iter()
-            .map(|c| match c.kind {
-                ContactKind::Pair { j, .. } => ContactOut { i: c.i, j: Some(j), wall: None, gap: c.gap },
-                ContactKind::Wall { wall } => ContactOut { i: c.i, j: None, wall: Some(wall), gap: c.gap },
-                ContactKind::Circle => ContactOut { i: c.i, j: None, wall: Some(0), gap: c.gap },
-            })
-            .collect(),
-        contact_tol: p.contact_tol,
-        min_noncontact_gap: p.min_noncontact_gap,
-        collisions: p.collisions,
-        elapsed_s: r.elapsed_s,
-        polished: p.polished,
-        certified: p.certified,
-        phi_dynamics: p.phi_dynamics,
-        stop: stop_name(p.stop),
-        grains: r.grains,
-        effective_rate: r.effective_rate,
-        heating: r.heating,
-    }
-}
-
-fn confidence(results: &[SeedResult], best: &Packing) -> Confidence {
-    let mut phis: Vec<f64> = results.iter().flat_map(|r| r.run_phis.iter().copied()).collect();
-    phis.sort_by(|a, b| b.total_cmp(a));
-    let same = |a: f64, b: f64| (a - b).abs() <= SAME_PACKING * a.abs().max(b.abs());
-    let distinct = phis.iter().enumerate().filter(|&(k, &p)| k == 0 || !same(phis[k - 1], p)).count();
-    Confidence {
-        distinct_packings: distinct,
-        seeds_at_best: results.iter().filter(|r| same(r.packing.phi, best.phi)).count(),
-        seeds: results.len(),
-        runs: phis.len(),
-        certified: best.certified,
-    }
 }
 
 /// Packs `n` growing disks in `container` (torus, strip, hexagon, square,
@@ -507,38 +323,7 @@ fn billiards(
         .iter()
         .max_by(|a, b| a.packing.phi.total_cmp(&b.packing.phi).then(b.seed.cmp(&a.seed)))
         .ok_or_else(|| value_error("no seed finished"))?;
-    let t = GrainThresholds::default();
-    let out = Output {
-        best: packing_out(best),
-        confidence: confidence(&results, &best.packing),
-        runs: results
-            .iter()
-            .map(|r| RunOut {
-                seed: r.seed,
-                rate: r.rate,
-                phi: r.packing.phi,
-                run_phis: r.run_phis.clone(),
-                contacts: r.packing.contacts.len(),
-                rattlers: r.packing.rattlers.len(),
-                collisions: r.packing.collisions,
-                elapsed_s: r.elapsed_s,
-                polished: r.packing.polished,
-                grains: r.grains,
-                effective_rate: r.effective_rate,
-                heating: r.heating,
-            })
-            .collect(),
-        reference: plan.reference,
-        elapsed_s: t0.elapsed().as_secs_f64(),
-        grain_definition: GrainDefinition {
-            neighbour_cutoff: t.neighbour_cutoff,
-            min_neighbours: t.min_neighbours,
-            psi6_threshold: t.psi6,
-            angle_deg: t.angle_deg,
-            min_grain: t.min_grain,
-        },
-        interrupted,
-    };
+    let out = billiards_json::output(&results, best, plan.reference, t0.elapsed().as_secs_f64(), interrupted);
     serde_json::to_string_pretty(&out).map_err(value_error)
 }
 

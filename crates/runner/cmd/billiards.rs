@@ -16,13 +16,10 @@ use crate::render::{self, disks};
 use crate::seeds::{self, Bar, run_items};
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use densest_billiards::{
-    ContactKind, Container, Disk, GrainThresholds, Grains, Observer, Packing, Params, Progress, RateMeter,
-    StopReason, ladder_rate, search,
-};
+use densest::formats::billiards_json::{self, SeedResult, grain_stats};
+use densest_billiards::{Disk, Observer, Packing, Params, Progress, RateMeter, ladder_rate, search};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -64,132 +61,6 @@ pub struct BilliardsArgs {
     pub verbose: bool,
 }
 
-#[derive(Serialize)]
-struct DiskOut {
-    x: f64,
-    y: f64,
-    r: f64,
-}
-
-#[derive(Serialize)]
-struct ContactOut {
-    i: usize,
-    /// Other disk, or null for a wall.
-    j: Option<usize>,
-    /// Wall index (flat walls in container order; the circle is 0), or null.
-    wall: Option<usize>,
-    gap: f64,
-}
-
-/// Grain statistics of one packing (see `densest_billiards::Packing::grains`).
-#[derive(Serialize, Clone, Copy)]
-struct GrainsOut {
-    /// Fraction of the disks with |ψ6| above the threshold.
-    crystalline_fraction: f64,
-    /// Number of grains of at least `min_grain` disks.
-    grains: usize,
-    /// Mean size of those grains, in disks.
-    mean_size: f64,
-    /// Size of the largest grain, in disks.
-    largest: usize,
-    /// The largest grain over n.
-    largest_fraction: f64,
-}
-
-/// The thresholds of the grain analysis, for the JSON reader.
-#[derive(Serialize)]
-struct GrainDefinition {
-    /// Neighbours: centres closer than this many contact distances.
-    neighbour_cutoff: f64,
-    /// Fewest neighbours of a crystalline disk.
-    min_neighbours: usize,
-    /// |ψ6| a crystalline disk exceeds.
-    psi6_threshold: f64,
-    /// Largest misorientation of neighbours in one grain, degrees.
-    angle_deg: f64,
-    /// Fewest disks of a counted grain.
-    min_grain: usize,
-}
-
-#[derive(Serialize)]
-struct PackingOut {
-    phi: f64,
-    n: usize,
-    container: String,
-    aspect: Option<f64>,
-    seed: u64,
-    rate: f64,
-    disks: Vec<DiskOut>,
-    contacts: usize,
-    rattlers: usize,
-    rattler_ids: Vec<usize>,
-    contact_list: Vec<ContactOut>,
-    contact_tol: f64,
-    min_noncontact_gap: f64,
-    collisions: u64,
-    elapsed_s: f64,
-    polished: bool,
-    /// Whether the contacts certify the packing as jammed (see `Packing::certified`).
-    certified: Option<bool>,
-    phi_dynamics: f64,
-    stop: &'static str,
-    grains: GrainsOut,
-    /// Effective expansion rate over the ordering stretch (see `RateMeter`).
-    effective_rate: Option<f64>,
-    /// Mean r.m.s. speed over the ordering stretch, in units of the speed
-    /// the velocities are rescaled to.
-    heating: Option<f64>,
-}
-
-#[derive(Serialize)]
-struct RunOut {
-    seed: u64,
-    /// The expansion rate of this seed's runs.
-    rate: f64,
-    phi: f64,
-    /// The density of each of the seed's runs: the random start, then the restarts.
-    run_phis: Vec<f64>,
-    contacts: usize,
-    rattlers: usize,
-    collisions: u64,
-    elapsed_s: f64,
-    polished: bool,
-    grains: GrainsOut,
-    effective_rate: Option<f64>,
-    heating: Option<f64>,
-}
-
-/// How sure the search is of its best packing.
-#[derive(Serialize)]
-struct Confidence {
-    /// Distinct densities (to [`SAME_PACKING`]) among all runs of all seeds.
-    distinct_packings: usize,
-    /// Seeds whose densest packing is the best one (to [`SAME_PACKING`]).
-    seeds_at_best: usize,
-    /// Seeds run.
-    seeds: usize,
-    /// Runs over all seeds (random starts and restarts).
-    runs: usize,
-    /// Whether the polishing LP certifies the best packing as jammed.
-    certified: Option<bool>,
-}
-
-/// Relative difference of density within which two packings count as the same.
-const SAME_PACKING: f64 = 1e-9;
-
-#[derive(Serialize)]
-struct Output {
-    best: PackingOut,
-    confidence: Confidence,
-    runs: Vec<RunOut>,
-    reference: Option<f64>,
-    elapsed_s: f64,
-    grain_definition: GrainDefinition,
-    /// Set when a signal stopped the seeds before they jammed.
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    interrupted: bool,
-}
-
 struct Reporter<'a> {
     seed: u64,
     verbose: bool,
@@ -228,87 +99,6 @@ impl Observer for Reporter<'_> {
     }
 }
 
-/// One seed's outcome.
-struct SeedResult {
-    seed: u64,
-    rate: f64,
-    packing: Packing,
-    run_phis: Vec<f64>,
-    elapsed_s: f64,
-    grains: GrainsOut,
-    effective_rate: Option<f64>,
-    heating: Option<f64>,
-}
-
-fn grain_stats(g: &Grains) -> GrainsOut {
-    GrainsOut {
-        crystalline_fraction: g.crystalline_fraction(),
-        grains: g.sizes.len(),
-        mean_size: g.mean_size(),
-        largest: g.largest(),
-        largest_fraction: g.largest_fraction(),
-    }
-}
-
-fn grain_definition() -> GrainDefinition {
-    let t = GrainThresholds::default();
-    GrainDefinition {
-        neighbour_cutoff: t.neighbour_cutoff,
-        min_neighbours: t.min_neighbours,
-        psi6_threshold: t.psi6,
-        angle_deg: t.angle_deg,
-        min_grain: t.min_grain,
-    }
-}
-
-fn stop_name(s: StopReason) -> &'static str {
-    match s {
-        StopReason::Jammed => "jammed",
-        StopReason::CollisionLimit => "collision limit",
-        StopReason::Observer => "observer",
-    }
-}
-
-fn to_out(r: &SeedResult) -> PackingOut {
-    let p = &r.packing;
-    let aspect = match p.container {
-        Container::Torus { aspect } | Container::Strip { aspect } => Some(aspect),
-        _ => None,
-    };
-    PackingOut {
-        phi: p.phi,
-        n: p.disks.len(),
-        container: p.container.name().to_string(),
-        aspect,
-        seed: r.seed,
-        rate: r.rate,
-        disks: p.disks.iter().map(|d| DiskOut { x: d.x, y: d.y, r: d.r }).collect(),
-        contacts: p.contacts.len(),
-        rattlers: p.rattlers.len(),
-        rattler_ids: p.rattlers.clone(),
-        contact_list: p
-            .contacts
-            .iter()
-            .map(|c| match c.kind {
-                ContactKind::Pair { j, .. } => ContactOut { i: c.i, j: Some(j), wall: None, gap: c.gap },
-                ContactKind::Wall { wall } => ContactOut { i: c.i, j: None, wall: Some(wall), gap: c.gap },
-                ContactKind::Circle => ContactOut { i: c.i, j: None, wall: Some(0), gap: c.gap },
-            })
-            .collect(),
-        contact_tol: p.contact_tol,
-        min_noncontact_gap: p.min_noncontact_gap,
-        collisions: p.collisions,
-        elapsed_s: r.elapsed_s,
-        polished: p.polished,
-        certified: p.certified,
-        phi_dynamics: p.phi_dynamics,
-        stop: stop_name(p.stop),
-        grains: r.grains,
-        effective_rate: r.effective_rate,
-        heating: r.heating,
-    }
-}
-
 /// Runs the subcommand.
 pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
     let plan = plan(args.file.as_deref(), &args.options, args.no_polish)?;
@@ -336,31 +126,7 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
     let results = results?;
     let best = best_of(&results)?;
     let elapsed = t0.elapsed().as_secs_f64();
-    let out = Output {
-        best: to_out(best),
-        confidence: confidence(&results, &best.packing),
-        runs: results
-            .iter()
-            .map(|r| RunOut {
-                seed: r.seed,
-                rate: r.rate,
-                phi: r.packing.phi,
-                run_phis: r.run_phis.clone(),
-                contacts: r.packing.contacts.len(),
-                rattlers: r.packing.rattlers.len(),
-                collisions: r.packing.collisions,
-                elapsed_s: r.elapsed_s,
-                polished: r.packing.polished,
-                grains: r.grains,
-                effective_rate: r.effective_rate,
-                heating: r.heating,
-            })
-            .collect(),
-        reference: plan.reference,
-        elapsed_s: elapsed,
-        grain_definition: grain_definition(),
-        interrupted,
-    };
+    let out = billiards_json::output(&results, best, plan.reference, elapsed, interrupted);
     let json = serde_json::to_string_pretty(&out)?;
     if args.json {
         println!("{json}");
@@ -539,22 +305,6 @@ fn best_of(results: &[SeedResult]) -> Result<&SeedResult> {
 /// The best density of `plan`'s seeds, for `densest check`.
 pub fn best_phi(plan: &Plan, bar: &Bar) -> Result<f64> {
     Ok(best_of(&seed_results(plan, false, bar)?)?.packing.phi)
-}
-
-/// The search's summary: distinct densities over every run, the seeds that
-/// reached the best packing, and its certificate.
-fn confidence(results: &[SeedResult], best: &Packing) -> Confidence {
-    let mut phis: Vec<f64> = results.iter().flat_map(|r| r.run_phis.iter().copied()).collect();
-    phis.sort_by(|a, b| b.total_cmp(a));
-    let same = |a: f64, b: f64| (a - b).abs() <= SAME_PACKING * a.abs().max(b.abs());
-    let distinct = phis.iter().enumerate().filter(|&(k, &p)| k == 0 || !same(phis[k - 1], p)).count();
-    Confidence {
-        distinct_packings: distinct,
-        seeds_at_best: results.iter().filter(|r| same(r.packing.phi, best.phi)).count(),
-        seeds: results.len(),
-        runs: phis.len(),
-        certified: best.certified,
-    }
 }
 
 /// Writes the files `--out`, `--svg` and `--gsd` ask for.
