@@ -7,11 +7,13 @@
 //! - [`gsd_frame`]: GSD frames read as packings; [`gsd_export`]: packings
 //!   and disk packings written as GSD (HOOMD schema, float32 overlap-free).
 //! - [`billiards_json`]: the billiards result file.
+//! - [`lattice_json`]: a point of a fixed-lattice curve as JSON.
 //! - [`containers`]: the names of the billiards containers.
 
 pub mod billiards_json;
 pub mod containers;
 pub mod gsd_export;
 pub mod gsd_frame;
+pub mod lattice_json;
 pub mod packing_json;
 pub mod shape_file;

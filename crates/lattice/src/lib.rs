@@ -25,6 +25,7 @@
 //! This crate computes only: no printing and no files.
 
 mod body;
+mod curve;
 mod error;
 mod lattice;
 mod plane;
@@ -32,6 +33,9 @@ mod search;
 mod spheroid;
 
 pub use body::{Body2, Ellipse, Rectangle, ShapeBody};
+pub use curve::{
+    AnyLattice, CurveBody, CurvePoint, Orientation, curve_point, extremum_brackets, refine_extremum,
+};
 pub use error::LatticeError;
 pub use lattice::{Lattice2, Lattice3, LatticeKind};
 pub use plane::{CONTACT_TOLERANCE, PLANE_TOLERANCE, PlanePacking, plane_packing, plane_packing_at};

@@ -1,13 +1,16 @@
 //! `densest.lattice`: the densest packing of one aligned body per site of a
 //! fixed lattice (densest-lattice, after Ras, Schilling & Weigel 2011), at
 //! one aspect ratio or along a sweep with its extrema refined, with the
-//! inputs, limits and JSON of `densest lattice` (mirrored from the runner's
-//! `cmd/lattice.rs`: the runner is a binary, not a library).
+//! inputs, limits and JSON of `densest lattice` (the curve is
+//! densest-lattice's, the point JSON the command's library's; the input
+//! checks mirror the command's `cmd/lattice.rs`).
 
 use crate::watch::{Value, Watch, watched};
 use crate::{PyShape, value_error};
+use densest::formats::lattice_json::point_json;
 use densest_lattice::{
-    Body2, Ellipse, Lattice2, Lattice3, LatticeKind, Rectangle, ShapeBody, plane_packing, spheroid_packing,
+    AnyLattice, Body2, CurveBody, CurvePoint, Lattice2, Lattice3, LatticeKind, ShapeBody, curve_point,
+    extremum_brackets, refine_extremum,
 };
 use pyo3::prelude::*;
 use rayon::prelude::*;
@@ -34,34 +37,22 @@ fn check_aspect(x: f64, what: &str) -> PyResult<()> {
     Ok(())
 }
 
-/// The body being packed.
-enum Body {
-    Ellipse,
-    Rectangle,
-    Spheroid,
-    Shape { name: String, body: Box<ShapeBody> },
+/// The body being packed, with the name the JSON gives it.
+struct Body {
+    name: String,
+    curve: CurveBody,
 }
 
 impl Body {
     fn name(&self) -> &str {
-        match self {
-            Body::Ellipse => "ellipse",
-            Body::Rectangle => "rectangle",
-            Body::Spheroid => "spheroid",
-            Body::Shape { name, .. } => name,
-        }
+        &self.name
     }
     fn dim(&self) -> usize {
-        if matches!(self, Body::Spheroid) { 3 } else { 2 }
+        self.curve.dim()
     }
     fn has_aspect(&self) -> bool {
-        !matches!(self, Body::Shape { .. })
+        self.curve.has_aspect()
     }
-}
-
-enum AnyLattice {
-    Plane(Lattice2),
-    Space(Lattice3),
 }
 
 /// The body: `ellipse`, `rectangle`, `spheroid`, or a shape (named `name`).
@@ -75,14 +66,14 @@ fn body_of(body: &Bound<'_, PyAny>, name: Option<String>) -> PyResult<Body> {
                 "{name}: circumradius / inradius = {spread:.3e} is above {MAX_ASPECT:e}, the largest aspect the search supports"
             )));
         }
-        return Ok(Body::Shape { name, body: Box::new(b) });
+        return Ok(Body { name, curve: CurveBody::Shape(Box::new(b)) });
     }
     let text: String =
         body.extract().map_err(|_| value_error("shape: ellipse, rectangle, spheroid or a Shape"))?;
     match text.as_str() {
-        "ellipse" => Ok(Body::Ellipse),
-        "rectangle" => Ok(Body::Rectangle),
-        "spheroid" => Ok(Body::Spheroid),
+        "ellipse" => Ok(Body { name: text, curve: CurveBody::Ellipse }),
+        "rectangle" => Ok(Body { name: text, curve: CurveBody::Rectangle }),
+        "spheroid" => Ok(Body { name: text, curve: CurveBody::Spheroid }),
         other => {
             Err(value_error(format!("shape {other:?}: not ellipse, rectangle or spheroid (or a Shape)")))
         }
@@ -101,57 +92,7 @@ fn lattice_of(name: &str, body: &Body) -> PyResult<(LatticeKind, AnyLattice)> {
             kind.dim()
         )));
     }
-    let lattice = match kind {
-        LatticeKind::Square => AnyLattice::Plane(Lattice2::square()),
-        LatticeKind::Hexagonal => AnyLattice::Plane(Lattice2::hexagonal()),
-        LatticeKind::SimpleCubic => AnyLattice::Space(Lattice3::simple_cubic()),
-        LatticeKind::BodyCentredCubic => AnyLattice::Space(Lattice3::body_centred_cubic()),
-        LatticeKind::FaceCentredCubic => AnyLattice::Space(Lattice3::face_centred_cubic()),
-    };
-    Ok((kind, lattice))
-}
-
-/// One computed point: its φ and the point's JSON object.
-struct Point {
-    phi: f64,
-    json: serde_json::Value,
-}
-
-fn compute(body: &Body, lattice: &AnyLattice, x: f64) -> PyResult<Point> {
-    fn plane<B: Body2>(b: &B, l: &Lattice2, x: f64) -> Point {
-        let p = plane_packing(b, l);
-        let contacts: Vec<Vec<f64>> = p.contacts.iter().map(|v| vec![v.x + 0.0, v.y + 0.0]).collect();
-        Point {
-            phi: p.phi,
-            json: json!({
-                "aspect": x, "phi": p.phi, "scale": p.scale, "contacts": contacts.len(),
-                "contact_vectors": contacts, "orientation": p.omega, "orientation_deg": p.omega.to_degrees(),
-            }),
-        }
-    }
-    Ok(match (body, lattice) {
-        (Body::Ellipse, AnyLattice::Plane(l)) => plane(&Ellipse::with_aspect(x).map_err(value_error)?, l, x),
-        (Body::Rectangle, AnyLattice::Plane(l)) => {
-            plane(&Rectangle::with_aspect(x).map_err(value_error)?, l, x)
-        }
-        (Body::Shape { body, .. }, AnyLattice::Plane(l)) => plane(body.as_ref(), l, x),
-        (Body::Spheroid, AnyLattice::Space(l)) => {
-            let p = spheroid_packing(x, l);
-            let a = [p.axis.x, p.axis.y, p.axis.z];
-            let contacts: Vec<Vec<f64>> =
-                p.contacts.iter().map(|v| vec![v.x + 0.0, v.y + 0.0, v.z + 0.0]).collect();
-            Point {
-                phi: p.phi,
-                json: json!({
-                    "aspect": x, "phi": p.phi, "scale": p.scale, "contacts": contacts.len(),
-                    "contact_vectors": contacts, "orientation": a,
-                    "axis_polar_deg": a[2].clamp(-1.0, 1.0).acos().to_degrees(),
-                    "axis_azimuth_deg": a[1].atan2(a[0]).to_degrees(),
-                }),
-            }
-        }
-        _ => return Err(value_error("body and lattice dimensions differ")),
-    })
+    Ok((kind, AnyLattice::of_kind(kind)))
 }
 
 /// The densest packing of one copy of `shape` (`ellipse`, `rectangle`,
@@ -187,8 +128,8 @@ fn lattice_point(
         }
         (None, false) => 1.0,
     };
-    let p = py.detach(|| compute(&body, &lattice, x))?;
-    let mut v = p.json;
+    let p = py.detach(|| curve_point(&body.curve, &lattice, x)).map_err(value_error)?;
+    let mut v = point_json(&p);
     v["shape"] = json!(body.name());
     v["lattice"] = json!(kind.name());
     if !body.has_aspect() {
@@ -199,40 +140,7 @@ fn lattice_point(
 }
 
 /// A sweep's points and its refined extrema (`max` or `min`).
-type Sweep = (Vec<Point>, Vec<(&'static str, Point)>);
-
-/// Golden-section search for the extremum of φ in `[lo, hi]` (in log X
-/// when `log`), as the command refines a sweep's extrema.
-fn golden(body: &Body, lattice: &AnyLattice, lo: f64, hi: f64, is_max: bool, log: bool) -> PyResult<Point> {
-    let (to, from) =
-        (move |x: f64| if log { x.ln() } else { x }, move |y: f64| if log { y.exp() } else { y });
-    let score = |p: &Point| if is_max { p.phi } else { -p.phi };
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (to(lo), to(hi));
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let mut pc = compute(body, lattice, from(c))?;
-    let mut pd = compute(body, lattice, from(d))?;
-    for _ in 0..60 {
-        if (b - a).abs() <= 1e-9 * (1.0 + a.abs()) {
-            break;
-        }
-        if score(&pc) >= score(&pd) {
-            b = d;
-            d = c;
-            pd = pc;
-            c = b - g * (b - a);
-            pc = compute(body, lattice, from(c))?;
-        } else {
-            a = c;
-            c = d;
-            pc = pd;
-            d = a + g * (b - a);
-            pd = compute(body, lattice, from(d))?;
-        }
-    }
-    Ok(if score(&pc) >= score(&pd) { pc } else { pd })
-}
+type Sweep = (Vec<CurvePoint>, Vec<(&'static str, CurvePoint)>);
 
 /// A sweep of `count` aspect ratios from `start` to `end` (`spacing`
 /// `linear` or `log`; default log for spheroids, else linear), with every
@@ -301,39 +209,33 @@ fn lattice_sweep(
                 ("stage", Value::Int(u64::from(stage == "extrema"))),
             ])
         };
-        let points: Vec<Option<PyResult<Point>>> = xs
+        let points: Vec<Option<PyResult<CurvePoint>>> = xs
             .par_iter()
             .map(|&x| {
                 if watch.stopped() {
                     return None;
                 }
-                let p = compute(&body, &lattice, x);
+                let p = curve_point(&body.curve, &lattice, x).map_err(value_error);
                 report("points");
                 Some(p)
             })
             .collect();
-        let points: Vec<Point> = match points.into_iter().collect::<Option<PyResult<Vec<_>>>>()? {
+        let points: Vec<CurvePoint> = match points.into_iter().collect::<Option<PyResult<Vec<_>>>>()? {
             Ok(p) => p,
             Err(e) => return Some(Err(e)),
         };
-        let mut brackets = Vec::new();
-        for i in 1..points.len().saturating_sub(1) {
-            let (a, b, c) = (points[i - 1].phi, points[i].phi, points[i + 1].phi);
-            if b > a && b >= c {
-                brackets.push((true, xs[i - 1], xs[i + 1]));
-            } else if b < a && b <= c {
-                brackets.push((false, xs[i - 1], xs[i + 1]));
-            }
-        }
+        let phis: Vec<f64> = points.iter().map(|p| p.phi).collect();
+        let brackets = extremum_brackets(&xs, &phis);
         done.store(0, Ordering::Relaxed);
-        let refined: Vec<Option<PyResult<(&'static str, Point)>>> = brackets
+        let refined: Vec<Option<PyResult<(&'static str, CurvePoint)>>> = brackets
             .par_iter()
             .map(|&(is_max, lo, hi)| {
                 if watch.stopped() {
                     return None;
                 }
-                let p = golden(&body, &lattice, lo, hi, is_max, log)
-                    .map(|p| (if is_max { "max" } else { "min" }, p));
+                let p = refine_extremum(&body.curve, &lattice, lo, hi, is_max, log)
+                    .map(|p| (if is_max { "max" } else { "min" }, p))
+                    .map_err(value_error);
                 report("extrema");
                 Some(p)
             })
@@ -353,8 +255,8 @@ fn lattice_sweep(
     let v = json!({
         "shape": body.name(),
         "lattice": kind.name(),
-        "points": points.iter().map(|p| p.json.clone()).collect::<Vec<_>>(),
-        "singular": singular.iter().map(|(k, p)| { let mut v = p.json.clone(); v["kind"] = json!(k); v }).collect::<Vec<_>>(),
+        "points": points.iter().map(point_json).collect::<Vec<_>>(),
+        "singular": singular.iter().map(|(k, p)| { let mut v = point_json(p); v["kind"] = json!(k); v }).collect::<Vec<_>>(),
         "elapsed_s": t0.elapsed().as_secs_f64(),
     });
     serde_json::to_string(&v).map_err(value_error)

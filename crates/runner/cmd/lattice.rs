@@ -15,12 +15,14 @@
 use crate::input::numbers::{Range, parse_positive};
 use crate::input::shape_file::{load_shape, parse_sets};
 use crate::output::{prepare_dir, write_atomic};
-use crate::render::lattice_plot::{CurvePoint, Extremum, LatticePlot, lattice_plot};
+use crate::render::lattice_plot::{CurvePoint as PlotPoint, Extremum, LatticePlot, lattice_plot};
 use crate::seeds::{self, Bar, run_items};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, ValueEnum};
+use densest::formats::lattice_json::point_json;
 use densest_lattice::{
-    Body2, Ellipse, Lattice2, Lattice3, LatticeKind, Rectangle, ShapeBody, plane_packing, spheroid_packing,
+    AnyLattice, Body2, CurveBody, CurvePoint as Point, LatticeKind, Orientation, ShapeBody, curve_point,
+    extremum_brackets, refine_extremum,
 };
 use serde_json::json;
 use std::f64::consts::PI;
@@ -88,86 +90,22 @@ enum Spacing {
     Log,
 }
 
-/// The body being packed.
-enum Body {
-    Ellipse,
-    Rectangle,
-    Spheroid,
-    File { name: String, body: ShapeBody },
+/// The body being packed, with the name the outputs give it.
+struct Body {
+    name: String,
+    curve: CurveBody,
 }
 
 impl Body {
     fn name(&self) -> &str {
-        match self {
-            Body::Ellipse => "ellipse",
-            Body::Rectangle => "rectangle",
-            Body::Spheroid => "spheroid",
-            Body::File { name, .. } => name,
-        }
+        &self.name
     }
     fn dim(&self) -> usize {
-        if matches!(self, Body::Spheroid) { 3 } else { 2 }
+        self.curve.dim()
     }
     fn has_aspect(&self) -> bool {
-        !matches!(self, Body::File { .. })
+        self.curve.has_aspect()
     }
-}
-
-/// The optimal orientation.
-#[derive(Clone, Copy, Debug)]
-enum Orientation {
-    /// Angle ω of the body's long (x) axis to the lattice x axis, radians in [0, π).
-    Angle(f64),
-    /// Unit vector along the spheroid's symmetry axis.
-    Axis([f64; 3]),
-}
-
-/// One computed point.
-#[derive(Clone, Debug)]
-struct Point {
-    aspect: f64,
-    phi: f64,
-    scale: f64,
-    orientation: Orientation,
-    contacts: Vec<Vec<f64>>,
-}
-
-impl Point {
-    /// The orientation as one number for plots: ω in degrees, or the polar
-    /// angle of the axis from the lattice z axis in degrees.
-    fn orientation_deg(&self) -> f64 {
-        match self.orientation {
-            Orientation::Angle(w) => w.to_degrees(),
-            Orientation::Axis(a) => a[2].clamp(-1.0, 1.0).acos().to_degrees(),
-        }
-    }
-
-    fn json(&self) -> serde_json::Value {
-        let mut v = json!({
-            "aspect": self.aspect,
-            "phi": self.phi,
-            "scale": self.scale,
-            "contacts": self.contacts.len(),
-            "contact_vectors": self.contacts,
-        });
-        match self.orientation {
-            Orientation::Angle(w) => {
-                v["orientation"] = json!(w);
-                v["orientation_deg"] = json!(w.to_degrees());
-            }
-            Orientation::Axis(a) => {
-                v["orientation"] = json!(a);
-                v["axis_polar_deg"] = json!(a[2].clamp(-1.0, 1.0).acos().to_degrees());
-                v["axis_azimuth_deg"] = json!(a[1].atan2(a[0]).to_degrees());
-            }
-        }
-        v
-    }
-}
-
-enum AnyLattice {
-    Plane(Lattice2),
-    Space(Lattice3),
 }
 
 /// Parses `A:B:N` into the sweep's aspect ratios.
@@ -185,43 +123,14 @@ fn parse_range(text: &str, spacing: Spacing) -> Result<Vec<f64>> {
     })
 }
 
-fn compute(body: &Body, lattice: &AnyLattice, x: f64) -> Result<Point> {
-    fn plane<B: Body2>(b: &B, l: &Lattice2, x: f64) -> Point {
-        let p = plane_packing(b, l);
-        Point {
-            aspect: x,
-            phi: p.phi,
-            scale: p.scale,
-            orientation: Orientation::Angle(p.omega),
-            contacts: p.contacts.iter().map(|v| vec![v.x + 0.0, v.y + 0.0]).collect(),
-        }
-    }
-    Ok(match (body, lattice) {
-        (Body::Ellipse, AnyLattice::Plane(l)) => plane(&Ellipse::with_aspect(x)?, l, x),
-        (Body::Rectangle, AnyLattice::Plane(l)) => plane(&Rectangle::with_aspect(x)?, l, x),
-        (Body::File { body, .. }, AnyLattice::Plane(l)) => plane(body, l, x),
-        (Body::Spheroid, AnyLattice::Space(l)) => {
-            let p = spheroid_packing(x, l);
-            Point {
-                aspect: x,
-                phi: p.phi,
-                scale: p.scale,
-                orientation: Orientation::Axis([p.axis.x, p.axis.y, p.axis.z]),
-                contacts: p.contacts.iter().map(|v| vec![v.x + 0.0, v.y + 0.0, v.z + 0.0]).collect(),
-            }
-        }
-        _ => bail!("internal error: body and lattice dimensions differ"),
-    })
-}
-
 /// Runs the subcommand.
 pub fn run(args: LatticeArgs) -> Result<ExitCode> {
     let start = Instant::now();
     let kind = LatticeKind::parse(&args.lattice)?;
     let body = match args.shape.as_str() {
-        "ellipse" => Body::Ellipse,
-        "rectangle" => Body::Rectangle,
-        "spheroid" => Body::Spheroid,
+        "ellipse" => Body { name: "ellipse".into(), curve: CurveBody::Ellipse },
+        "rectangle" => Body { name: "rectangle".into(), curve: CurveBody::Rectangle },
+        "spheroid" => Body { name: "spheroid".into(), curve: CurveBody::Spheroid },
         file => {
             let path = Path::new(file);
             if !path.exists() {
@@ -237,7 +146,7 @@ pub fn run(args: LatticeArgs) -> Result<ExitCode> {
                     path.display()
                 );
             }
-            Body::File { name: path.display().to_string(), body }
+            Body { name: path.display().to_string(), curve: CurveBody::Shape(Box::new(body)) }
         }
     };
     if !args.sets.is_empty() && body.has_aspect() {
@@ -252,13 +161,7 @@ pub fn run(args: LatticeArgs) -> Result<ExitCode> {
             kind.dim()
         );
     }
-    let lattice = match kind {
-        LatticeKind::Square => AnyLattice::Plane(Lattice2::square()),
-        LatticeKind::Hexagonal => AnyLattice::Plane(Lattice2::hexagonal()),
-        LatticeKind::SimpleCubic => AnyLattice::Space(Lattice3::simple_cubic()),
-        LatticeKind::BodyCentredCubic => AnyLattice::Space(Lattice3::body_centred_cubic()),
-        LatticeKind::FaceCentredCubic => AnyLattice::Space(Lattice3::face_centred_cubic()),
-    };
+    let lattice = AnyLattice::of_kind(kind);
     if let Some(range) = &args.aspect_range {
         if !body.has_aspect() {
             bail!(
@@ -281,9 +184,9 @@ pub fn run(args: LatticeArgs) -> Result<ExitCode> {
         ),
         (None, false) => 1.0,
     };
-    let p = compute(&body, &lattice, x)?;
+    let p = curve_point(&body.curve, &lattice, x)?;
     if args.json {
-        let mut v = p.json();
+        let mut v = point_json(&p);
         v["shape"] = json!(body.name());
         v["lattice"] = json!(kind.name());
         if !body.has_aspect() {
@@ -342,9 +245,9 @@ fn sweep(
     prepare_dir(&args.out)?;
     seeds::install_stop_handler();
     let bar = Bar::new(xs.len() as u64, "aspect ratios");
-    let computed = run_items(xs, &bar, |&x| compute(body, lattice, x));
+    let computed = run_items(xs, &bar, |&x| curve_point(&body.curve, lattice, x));
     bar.finish();
-    let points: Vec<Point> = computed.into_iter().flatten().collect::<Result<_>>()?;
+    let points: Vec<Point> = computed.into_iter().flatten().collect::<Result<_, _>>()?;
     let csv_path = args.out.join("lattice.csv");
     let csv = points_csv(body.dim(), &points);
     if seeds::stop_requested() {
@@ -358,18 +261,11 @@ fn sweep(
         return Ok(seeds::stopped_exit_code());
     }
     // Local maxima and minima of the sampled curve, refined between their neighbours.
-    let mut brackets = Vec::new();
-    for i in 1..points.len().saturating_sub(1) {
-        let (a, b, c) = (points[i - 1].phi, points[i].phi, points[i + 1].phi);
-        if b > a && b >= c {
-            brackets.push((true, xs[i - 1], xs[i + 1]));
-        } else if b < a && b <= c {
-            brackets.push((false, xs[i - 1], xs[i + 1]));
-        }
-    }
+    let phis: Vec<f64> = points.iter().map(|p| p.phi).collect();
+    let brackets = extremum_brackets(xs, &phis);
     let bar = Bar::new(brackets.len() as u64, "extrema");
     let refined = run_items(&brackets, &bar, |&(is_max, lo, hi)| {
-        let point = golden(body, lattice, lo, hi, is_max, spacing)?;
+        let point = refine_extremum(&body.curve, lattice, lo, hi, is_max, spacing == Spacing::Log)?;
         Ok(Singular { kind: if is_max { "max" } else { "min" }, point })
     });
     bar.finish();
@@ -400,8 +296,8 @@ fn sweep(
         let v = json!({
             "shape": body.name(),
             "lattice": kind.name(),
-            "points": points.iter().map(Point::json).collect::<Vec<_>>(),
-            "singular": singular.iter().map(|s| { let mut v = s.point.json(); v["kind"] = json!(s.kind); v }).collect::<Vec<_>>(),
+            "points": points.iter().map(point_json).collect::<Vec<_>>(),
+            "singular": singular.iter().map(|s| { let mut v = point_json(&s.point); v["kind"] = json!(s.kind); v }).collect::<Vec<_>>(),
             "csv": csv_path,
             "svg": svg_path,
             "elapsed_s": elapsed,
@@ -456,47 +352,6 @@ fn csv_row(out: &mut String, p: &Point) {
     }
 }
 
-/// Golden-section search for the extremum of φ in `[lo, hi]` (in log X
-/// when the sweep is logarithmic).
-fn golden(
-    body: &Body,
-    lattice: &AnyLattice,
-    lo: f64,
-    hi: f64,
-    is_max: bool,
-    spacing: Spacing,
-) -> Result<Point> {
-    let log = spacing == Spacing::Log;
-    let (to, from) =
-        (move |x: f64| if log { x.ln() } else { x }, move |y: f64| if log { y.exp() } else { y });
-    let score = |p: &Point| if is_max { p.phi } else { -p.phi };
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (to(lo), to(hi));
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let mut pc = compute(body, lattice, from(c))?;
-    let mut pd = compute(body, lattice, from(d))?;
-    for _ in 0..60 {
-        if (b - a).abs() <= 1e-9 * (1.0 + a.abs()) {
-            break;
-        }
-        if score(&pc) >= score(&pd) {
-            b = d;
-            d = c;
-            pd = pc;
-            c = b - g * (b - a);
-            pc = compute(body, lattice, from(c))?;
-        } else {
-            a = c;
-            c = d;
-            pc = pd;
-            d = a + g * (b - a);
-            pd = compute(body, lattice, from(d))?;
-        }
-    }
-    Ok(if score(&pc) >= score(&pd) { pc } else { pd })
-}
-
 /// What the plot shows of a sweep.
 fn plot_of(
     body: &Body,
@@ -505,17 +360,17 @@ fn plot_of(
     singular: &[Singular],
     log_x: bool,
 ) -> LatticePlot {
-    let curve = |p: &Point| CurvePoint {
+    let curve = |p: &Point| PlotPoint {
         aspect: p.aspect,
         phi: p.phi,
         orientation_deg: p.orientation_deg(),
         contacts: p.contacts.len(),
     };
-    let references = match body {
-        Body::Ellipse => vec![(PI / 12f64.sqrt(), "π/√12")],
-        Body::Rectangle => vec![(1.0, "1")],
-        Body::Spheroid => vec![(PI / 18f64.sqrt(), "π/√18"), (PI / 6.0, "π/6")],
-        Body::File { .. } => Vec::new(),
+    let references = match body.curve {
+        CurveBody::Ellipse => vec![(PI / 12f64.sqrt(), "π/√12")],
+        CurveBody::Rectangle => vec![(1.0, "1")],
+        CurveBody::Spheroid => vec![(PI / 18f64.sqrt(), "π/√18"), (PI / 6.0, "π/6")],
+        CurveBody::Shape(_) => Vec::new(),
     };
     LatticePlot {
         body: body.name().to_string(),

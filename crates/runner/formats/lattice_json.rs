@@ -1,0 +1,30 @@
+//! A point of a fixed-lattice curve as `densest lattice --json` writes it
+//! (one point, or each of a sweep's `points` and `singular`).
+
+use densest_lattice::{CurvePoint, Orientation};
+use serde_json::{Value, json};
+
+/// The JSON object of a point: aspect, φ, scale, contacts and their
+/// lattice vectors, and the orientation (ω in radians and degrees, or the
+/// spheroid's axis with its polar and azimuthal angles in degrees).
+pub fn point_json(p: &CurvePoint) -> Value {
+    let mut v = json!({
+        "aspect": p.aspect,
+        "phi": p.phi,
+        "scale": p.scale,
+        "contacts": p.contacts.len(),
+        "contact_vectors": p.contacts,
+    });
+    match p.orientation {
+        Orientation::Angle(w) => {
+            v["orientation"] = json!(w);
+            v["orientation_deg"] = json!(w.to_degrees());
+        }
+        Orientation::Axis(a) => {
+            v["orientation"] = json!(a);
+            v["axis_polar_deg"] = json!(a[2].clamp(-1.0, 1.0).acos().to_degrees());
+            v["axis_azimuth_deg"] = json!(a[1].atan2(a[0]).to_degrees());
+        }
+    }
+    v
+}
