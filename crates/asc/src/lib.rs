@@ -97,8 +97,10 @@
 //! ```
 
 mod moves;
+mod observer;
 mod packing;
 mod polish;
+mod schedule;
 mod search;
 mod start;
 mod structure;
@@ -106,12 +108,11 @@ mod supercell;
 mod symmetry;
 
 pub use moves::StrainStep;
+pub use observer::{Control, Observer, Outcome, Phase, Progress, Silent};
 pub use packing::{Neighbourhood, Packing, wrap_unit};
 pub use polish::{Polish, Polished, polish};
-pub use search::{
-    Control, FineTune, Observer, Outcome, Phase, Progress, Schedule, SeedSearch, Silent, Stage, search,
-    search_from_random,
-};
+pub use schedule::{FineTune, Schedule, Stage};
+pub use search::{SeedSearch, search, search_from_random};
 pub use start::{StartKind, random_start};
 pub use structure::{PlaneGroup, Structure, StructureTolerances, structure};
 pub use supercell::{supercell, supercell_starts, supercells};

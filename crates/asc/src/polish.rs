@@ -700,7 +700,9 @@ pub(crate) fn first_order_residual(shape: &Shape, packing: &Packing, contact_tol
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::search::{Schedule, Silent, Stage, search_from_random};
+    use crate::observer::Silent;
+    use crate::schedule::{Schedule, Stage};
+    use crate::search::search_from_random;
     use densest_shapes::families;
     use rand::SeedableRng;
 
