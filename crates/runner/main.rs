@@ -5,6 +5,7 @@
 //! two that describe the command line itself (`completions`, `man`).
 
 mod basis_sizes;
+mod billiards_seeds;
 mod cmd;
 mod data;
 mod input;

@@ -10,7 +10,7 @@
 //! working directory, falling back to the built-in copies.
 
 use crate::basis_sizes;
-use crate::cmd::billiards;
+use crate::billiards_seeds;
 use crate::data;
 use crate::input::billiards_file;
 use crate::input::run_file::plan;
@@ -225,7 +225,7 @@ fn billiards_case(case: &BilliardsCase, seeds: u64) -> Result<(f64, f64)> {
     options.seeds = Some(seeds);
     let plan = billiards_file::plan(None, &options, false)?;
     let bar = Bar::new(plan.seeds, "seeds");
-    let found = billiards::best_phi(&plan, &bar);
+    let found = billiards_seeds::best_phi(&plan, &bar);
     bar.finish();
     Ok((found?, tab))
 }
