@@ -25,17 +25,25 @@ fn modified(path: &Path) -> SystemTime {
     std::fs::metadata(path).and_then(|m| m.modified()).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// The CSV without its last column (wall seconds differ between runs).
+/// The CSV without its last two columns (wall and CPU seconds differ
+/// between runs), each checked to hold seconds.
 fn csv_without_seconds(path: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let header: Vec<&str> = text.lines().next().expect("a header").split(',').collect();
-    let seconds = header.iter().position(|h| *h == "seconds").expect("a seconds column");
+    assert_eq!(header[header.len() - 2..], ["seconds", "cpu_seconds"]);
     text.lines()
-        .map(|l| {
+        .enumerate()
+        .map(|(i, l)| {
             let mut fields: Vec<&str> = l.split(',').collect();
             assert_eq!(fields.len(), header.len(), "{l}");
-            let t = fields.remove(seconds);
-            assert!(t == "seconds" || t.parse::<f64>().is_ok(), "seconds column {t:?}");
+            let cpu = fields.pop().expect("a cpu_seconds column");
+            let wall = fields.pop().expect("a seconds column");
+            if i > 0 {
+                assert!(
+                    wall.parse::<f64>().is_ok() && cpu.parse::<f64>().is_ok(),
+                    "seconds {wall:?}, {cpu:?}"
+                );
+            }
             fields.join(",")
         })
         .collect()

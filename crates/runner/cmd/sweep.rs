@@ -43,6 +43,7 @@ use crate::seeds::{self, Bar};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use collect::collect;
+use cpu_time::ProcessTime;
 use point::{
     INPUTS, PointResult, RESULT, ReferenceJson, SeedJson, SizeJson, SweepInfo, VALUE, WORKSPACE, finished,
     point_plan, read_setup, set_point, summary,
@@ -372,6 +373,7 @@ fn run_point(pdir: &Path) -> Result<Option<PointResult>> {
     let (plan, start) = point_plan(pdir, &value)?;
     let entry = reference::lookup(&plan.shape.family, &plan.shape.params)?;
     let t0 = Instant::now();
+    let cpu0 = ProcessTime::try_now().ok();
     let bar = Bar::new(basis_sizes::task_count(&plan), "searches");
     let results = basis_sizes::search(&plan, start.as_ref(), entry.as_ref().and_then(|e| e.value()), &bar);
     bar.finish();
@@ -413,6 +415,7 @@ fn run_point(pdir: &Path) -> Result<Option<PointResult>> {
             })
             .collect(),
         elapsed_s: t0.elapsed().as_secs_f64(),
+        cpu_s: cpu0.and_then(|c| c.try_elapsed().ok()).map(|d| d.as_secs_f64()),
         reference: entry
             .and_then(|e| e.value().map(|phi| ReferenceJson { id: e.id.clone(), phi, check: e.check })),
         runs: results

@@ -97,7 +97,7 @@ pub fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
     for n in &all_sizes {
         let _ = write!(csv, ",phi_N{n}");
     }
-    csv.push_str(",seconds\n");
+    csv.push_str(",seconds,cpu_seconds\n");
     let tables = reference::load()?;
     for (p, r) in &done {
         let published = reference::published(&r.value.shape.family, &shape_params(r))?;
@@ -155,7 +155,11 @@ pub fn collect(dir: &Path, report: bool) -> Result<ExitCode> {
             }
             .expect("writing to a String");
         }
-        let _ = writeln!(csv, ",{:.2}", r.elapsed_s);
+        let _ = write!(csv, ",{:.2},", r.elapsed_s);
+        if let Some(cpu) = r.cpu_s {
+            let _ = write!(csv, "{cpu:.2}");
+        }
+        csv.push('\n');
     }
     write_atomic(&dir.join("sweep.csv"), csv.as_bytes())?;
     write_plot(dir, &info, &done)?;

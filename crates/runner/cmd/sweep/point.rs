@@ -41,6 +41,10 @@ pub struct PointResult {
     /// The best at each size.
     pub best_per_size: Vec<SizeJson>,
     pub elapsed_s: f64,
+    /// CPU seconds of the whole process while the point ran (every thread;
+    /// points run one after another), where the platform reports them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpu_s: Option<f64>,
     pub reference: Option<ReferenceJson>,
     pub runs: Vec<SeedJson>,
     /// The Slurm job that ran the point, if one did.
@@ -92,8 +96,9 @@ pub const RESULT: &str = "result.json";
 
 /// A finished point in one line: φ, where it was found, its structure.
 pub fn summary(r: &PointResult) -> String {
+    let cpu = r.cpu_s.map(|c| format!(", {c:.1} s CPU")).unwrap_or_default();
     let mut s = format!(
-        "φ = {:.12} (N = {}, seed {}; primitive basis {}, {}{}; {:.1} s)",
+        "φ = {:.12} (N = {}, seed {}; primitive basis {}, {}{}; {:.1} s{cpu})",
         r.phi,
         r.basis,
         r.best_seed,
