@@ -14,10 +14,10 @@ if [ "${1:-}" = "--compare" ]; then
     for f in $(cd "$a" && find . -name best.json -o -name check.txt | sort); do
         if cmp -s "$a/$f" "$b/$f"; then echo "same      $f"; else echo "DIFFERENT $f"; bad=1; fi
     done
-    # The last column of sweep.csv is the time a point took.
+    # The last two columns of sweep.csv are the wall and CPU time a point took.
     f=sweep/sweep.csv
-    if cmp -s <(sed 's/,[^,]*$//' "$a/$f") <(sed 's/,[^,]*$//' "$b/$f"); then
-        echo "same      $f (but the seconds column)"
+    if cmp -s <(sed 's/,[^,]*,[^,]*$//' "$a/$f") <(sed 's/,[^,]*,[^,]*$//' "$b/$f"); then
+        echo "same      $f (but the seconds columns)"
     else
         echo "DIFFERENT $f"; bad=1
     fi
@@ -46,5 +46,5 @@ done
 rm -rf "$out/sweep.tmp"
 "$bin" sweep runs/sweep_ci_fat_cross.toml --out "$out/sweep.tmp" >/dev/null || echo "sweep failed" >&2
 mkdir -p "$out/sweep" && cp "$out/sweep.tmp/sweep.csv" "$out/sweep/sweep.csv"
-# The seconds column is the only one that varies between runs.
+# The seconds columns are the only ones that vary between runs.
 "$bin" check --quick | awk '{ if (NF >= 7 && $1 != "case") { $6 = "-" } print }' >"$out/check.txt"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # CI: a 4-point sweep sent to a single-node Slurm on localhost through a row
 # workspace, collected, and compared with a local run of the same sweep (same
-# seeds: every column but wall seconds must match to the last digit).
+# seeds: every column but the wall and CPU seconds must match to the last
+# digit).
 # Needs root, Debian's slurmctld/slurmd/slurm-client/munge and `row` on PATH
 # (.ci/run installs them). Stops every daemon it started, also on failure.
 set -euo pipefail
@@ -84,7 +85,7 @@ for r in "$BASE"/proj/workspace/*/result.json; do
 done
 
 "$DENSEST" sweep "$SWEEP" --out "$BASE/local"
-strip_seconds() { sed 's/,[^,]*$//' "$1"; }
+strip_seconds() { sed 's/,[^,]*,[^,]*$//' "$1"; }
 if diff <(strip_seconds "$BASE/proj/sweep.csv") <(strip_seconds "$BASE/local/sweep.csv"); then
   echo "row + Slurm sweep equals the local sweep ($(($(wc -l < "$BASE/local/sweep.csv") - 1)) points):"
   cat "$BASE/proj/sweep.csv"
