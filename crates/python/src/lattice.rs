@@ -43,18 +43,6 @@ struct Body {
     curve: CurveBody,
 }
 
-impl Body {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn dim(&self) -> usize {
-        self.curve.dim()
-    }
-    fn has_aspect(&self) -> bool {
-        self.curve.has_aspect()
-    }
-}
-
 /// The body: `ellipse`, `rectangle`, `spheroid`, or a shape (named `name`).
 fn body_of(body: &Bound<'_, PyAny>, name: Option<String>) -> PyResult<Body> {
     if let Ok(shape) = body.extract::<PyRef<'_, PyShape>>() {
@@ -83,11 +71,11 @@ fn body_of(body: &Bound<'_, PyAny>, name: Option<String>) -> PyResult<Body> {
 /// The lattice and its kind, refused when its dimension is not the body's.
 fn lattice_of(name: &str, body: &Body) -> PyResult<(LatticeKind, AnyLattice)> {
     let kind = LatticeKind::parse(name).map_err(value_error)?;
-    if kind.dim() != body.dim() {
+    if kind.dim() != body.curve.dim() {
         return Err(value_error(format!(
             "{} is a {}-dimensional body but the {} lattice is {}-dimensional (2D: square, hexagonal; 3D: sc, bcc, fcc)",
-            body.name(),
-            body.dim(),
+            body.name,
+            body.curve.dim(),
             kind.name(),
             kind.dim()
         )));
@@ -112,7 +100,7 @@ fn lattice_point(
     let start = Instant::now();
     let body = body_of(shape, name)?;
     let (kind, lattice) = lattice_of(lattice, &body)?;
-    let x = match (aspect, body.has_aspect()) {
+    let x = match (aspect, body.curve.has_aspect()) {
         (Some(x), true) => {
             if !(x.is_finite() && x > 0.0) {
                 return Err(value_error(format!("aspect {x}: must be a positive finite number")));
@@ -120,7 +108,7 @@ fn lattice_point(
             check_aspect(x, "aspect")?;
             x
         }
-        (None, true) => return Err(value_error(format!("{} needs an aspect ratio (aspect=X)", body.name()))),
+        (None, true) => return Err(value_error(format!("{} needs an aspect ratio (aspect=X)", body.name))),
         (Some(_), false) => {
             return Err(value_error(
                 "aspect applies to ellipse, rectangle and spheroid; a Shape fixes its own shape",
@@ -130,9 +118,9 @@ fn lattice_point(
     };
     let p = py.detach(|| curve_point(&body.curve, &lattice, x)).map_err(value_error)?;
     let mut v = point_json(&p);
-    v["shape"] = json!(body.name());
+    v["shape"] = json!(body.name);
     v["lattice"] = json!(kind.name());
-    if !body.has_aspect() {
+    if !body.curve.has_aspect() {
         v["aspect"] = serde_json::Value::Null;
     }
     v["elapsed_s"] = json!(start.elapsed().as_secs_f64());
@@ -167,13 +155,13 @@ fn lattice_sweep(
     let t0 = Instant::now();
     let body = body_of(shape, name)?;
     let (kind, lattice) = lattice_of(lattice, &body)?;
-    if !body.has_aspect() {
+    if !body.curve.has_aspect() {
         return Err(value_error(
             "a sweep needs a family with an aspect ratio (ellipse, rectangle, spheroid); a Shape fixes its own shape",
         ));
     }
     let log = match spacing {
-        None => body.dim() == 3,
+        None => body.curve.dim() == 3,
         Some("log") => true,
         Some("linear") => false,
         Some(other) => return Err(value_error(format!("spacing {other:?}: linear or log"))),
@@ -253,7 +241,7 @@ fn lattice_sweep(
     let (points, singular) =
         result.ok_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("sweep stopped"))??;
     let v = json!({
-        "shape": body.name(),
+        "shape": body.name,
         "lattice": kind.name(),
         "points": points.iter().map(point_json).collect::<Vec<_>>(),
         "singular": singular.iter().map(|(k, p)| { let mut v = point_json(p); v["kind"] = json!(k); v }).collect::<Vec<_>>(),

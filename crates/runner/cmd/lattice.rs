@@ -96,18 +96,6 @@ struct Body {
     curve: CurveBody,
 }
 
-impl Body {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn dim(&self) -> usize {
-        self.curve.dim()
-    }
-    fn has_aspect(&self) -> bool {
-        self.curve.has_aspect()
-    }
-}
-
 /// Parses `A:B:N` into the sweep's aspect ratios.
 fn parse_range(text: &str, spacing: Spacing) -> Result<Vec<f64>> {
     let range =
@@ -149,36 +137,37 @@ pub fn run(args: LatticeArgs) -> Result<ExitCode> {
             Body { name: path.display().to_string(), curve: CurveBody::Shape(Box::new(body)) }
         }
     };
-    if !args.sets.is_empty() && body.has_aspect() {
-        bail!("--set applies to shape files only; {} takes --aspect", body.name());
+    if !args.sets.is_empty() && body.curve.has_aspect() {
+        bail!("--set applies to shape files only; {} takes --aspect", body.name);
     }
-    if kind.dim() != body.dim() {
+    if kind.dim() != body.curve.dim() {
         bail!(
             "{} is a {}-dimensional body but the {} lattice is {}-dimensional (2D: square, hexagonal; 3D: sc, bcc, fcc)",
-            body.name(),
-            body.dim(),
+            body.name,
+            body.curve.dim(),
             kind.name(),
             kind.dim()
         );
     }
     let lattice = AnyLattice::of_kind(kind);
     if let Some(range) = &args.aspect_range {
-        if !body.has_aspect() {
+        if !body.curve.has_aspect() {
             bail!(
                 "--aspect-range needs a family with an aspect ratio (ellipse, rectangle, spheroid); a shape file fixes its own shape"
             );
         }
-        let spacing = args.spacing.unwrap_or(if body.dim() == 3 { Spacing::Log } else { Spacing::Linear });
+        let spacing =
+            args.spacing.unwrap_or(if body.curve.dim() == 3 { Spacing::Log } else { Spacing::Linear });
         let xs = parse_range(range, spacing)?;
         return sweep(&args, &body, kind, &lattice, &xs, spacing, start);
     }
-    let x = match (&args.aspect, body.has_aspect()) {
+    let x = match (&args.aspect, body.curve.has_aspect()) {
         (Some(a), true) => {
             let x = parse_positive(a, "--aspect")?;
             check_aspect(x, "--aspect")?;
             x
         }
-        (None, true) => bail!("{} needs --aspect X or --aspect-range A:B:N", body.name()),
+        (None, true) => bail!("{} needs --aspect X or --aspect-range A:B:N", body.name),
         (Some(_), false) => bail!(
             "--aspect applies to ellipse, rectangle and spheroid; a shape file fixes its own shape (use --set to change its parameter)"
         ),
@@ -187,17 +176,17 @@ pub fn run(args: LatticeArgs) -> Result<ExitCode> {
     let p = curve_point(&body.curve, &lattice, x)?;
     if args.json {
         let mut v = point_json(&p);
-        v["shape"] = json!(body.name());
+        v["shape"] = json!(body.name);
         v["lattice"] = json!(kind.name());
-        if !body.has_aspect() {
+        if !body.curve.has_aspect() {
             v["aspect"] = serde_json::Value::Null;
         }
         v["elapsed_s"] = json!(start.elapsed().as_secs_f64());
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!("shape        {}", body.name());
+        println!("shape        {}", body.name);
         println!("lattice      {}", kind.name());
-        if body.has_aspect() {
+        if body.curve.has_aspect() {
             println!("aspect       {}", p.aspect);
         }
         println!("phi          {:.15}", p.phi);
@@ -249,7 +238,7 @@ fn sweep(
     bar.finish();
     let points: Vec<Point> = computed.into_iter().flatten().collect::<Result<_, _>>()?;
     let csv_path = args.out.join("lattice.csv");
-    let csv = points_csv(body.dim(), &points);
+    let csv = points_csv(body.curve.dim(), &points);
     if seeds::stop_requested() {
         write_atomic(&csv_path, csv.as_bytes())?;
         println!(
@@ -276,7 +265,7 @@ fn sweep(
     }
     let singular: Vec<Singular> = refined.into_iter().flatten().collect::<Result<_>>()?;
 
-    let dim = body.dim();
+    let dim = body.curve.dim();
     let mut sing = String::from("kind,");
     sing.push_str(if dim == 2 {
         "aspect,phi,contacts,omega_rad,omega_deg\n"
@@ -294,7 +283,7 @@ fn sweep(
     let elapsed = start.elapsed().as_secs_f64();
     if args.json {
         let v = json!({
-            "shape": body.name(),
+            "shape": body.name,
             "lattice": kind.name(),
             "points": points.iter().map(point_json).collect::<Vec<_>>(),
             "singular": singular.iter().map(|s| { let mut v = point_json(&s.point); v["kind"] = json!(s.kind); v }).collect::<Vec<_>>(),
@@ -306,7 +295,7 @@ fn sweep(
     } else {
         let best = points.iter().max_by(|a, b| a.phi.total_cmp(&b.phi)).expect("at least 2 points");
         let worst = points.iter().min_by(|a, b| a.phi.total_cmp(&b.phi)).expect("at least 2 points");
-        println!("{} on {}: {} points in {elapsed:.2} s", body.name(), kind.name(), points.len());
+        println!("{} on {}: {} points in {elapsed:.2} s", body.name, kind.name(), points.len());
         println!("  max phi {:.12} at X = {:.10}", best.phi, best.aspect);
         println!("  min phi {:.12} at X = {:.10}", worst.phi, worst.aspect);
         println!(
@@ -373,9 +362,9 @@ fn plot_of(
         CurveBody::Shape(_) => Vec::new(),
     };
     LatticePlot {
-        body: body.name().to_string(),
+        body: body.name.to_string(),
         lattice: kind.name().to_string(),
-        planar: body.dim() == 2,
+        planar: body.curve.dim() == 2,
         points: points.iter().map(curve).collect(),
         extrema: singular
             .iter()
