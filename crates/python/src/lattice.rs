@@ -7,7 +7,7 @@
 
 use crate::watch::{Value, Watch, watched};
 use crate::{PyShape, value_error};
-use densest::formats::lattice_json::point_json;
+use densest::formats::lattice_json::{point_json, single_point_json};
 use densest_lattice::{
     AnyLattice, Body2, CurveBody, CurvePoint, Lattice2, Lattice3, LatticeKind, ShapeBody, curve_point,
     extremum_brackets, refine_extremum,
@@ -117,13 +117,13 @@ fn lattice_point(
         (None, false) => 1.0,
     };
     let p = py.detach(|| curve_point(&body.curve, &lattice, x)).map_err(value_error)?;
-    let mut v = point_json(&p);
-    v["shape"] = json!(body.name);
-    v["lattice"] = json!(kind.name());
-    if !body.curve.has_aspect() {
-        v["aspect"] = serde_json::Value::Null;
-    }
-    v["elapsed_s"] = json!(start.elapsed().as_secs_f64());
+    let v = single_point_json(
+        &p,
+        &body.name,
+        kind.name(),
+        body.curve.has_aspect(),
+        start.elapsed().as_secs_f64(),
+    );
     serde_json::to_string_pretty(&v).map_err(value_error)
 }
 

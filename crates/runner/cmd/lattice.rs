@@ -19,7 +19,7 @@ use crate::render::lattice_plot::{CurvePoint as PlotPoint, Extremum, LatticePlot
 use crate::seeds::{self, Bar, run_items};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, ValueEnum};
-use densest::formats::lattice_json::point_json;
+use densest::formats::lattice_json::{point_json, single_point_json};
 use densest_lattice::{
     AnyLattice, Body2, CurveBody, CurvePoint as Point, LatticeKind, Orientation, ShapeBody, curve_point,
     extremum_brackets, refine_extremum,
@@ -175,13 +175,13 @@ pub fn run(args: LatticeArgs) -> Result<ExitCode> {
     };
     let p = curve_point(&body.curve, &lattice, x)?;
     if args.json {
-        let mut v = point_json(&p);
-        v["shape"] = json!(body.name);
-        v["lattice"] = json!(kind.name());
-        if !body.curve.has_aspect() {
-            v["aspect"] = serde_json::Value::Null;
-        }
-        v["elapsed_s"] = json!(start.elapsed().as_secs_f64());
+        let v = single_point_json(
+            &p,
+            &body.name,
+            kind.name(),
+            body.curve.has_aspect(),
+            start.elapsed().as_secs_f64(),
+        );
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         println!("shape        {}", body.name);

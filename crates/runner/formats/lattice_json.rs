@@ -28,3 +28,24 @@ pub fn point_json(p: &CurvePoint) -> Value {
     }
     v
 }
+
+/// The JSON of a single point (`densest lattice --json`,
+/// `densest.lattice(aspect=…)`): [`point_json`] with the body's and the
+/// lattice's names, `aspect` null for a body without one, and the seconds
+/// the point took.
+pub fn single_point_json(
+    p: &CurvePoint,
+    body: &str,
+    lattice: &str,
+    has_aspect: bool,
+    elapsed_s: f64,
+) -> Value {
+    let mut v = point_json(p);
+    v["shape"] = json!(body);
+    v["lattice"] = json!(lattice);
+    if !has_aspect {
+        v["aspect"] = Value::Null;
+    }
+    v["elapsed_s"] = json!(elapsed_s);
+    v
+}
