@@ -3,7 +3,11 @@
 //! `main` only parses arguments and turns errors into a message and an exit
 //! code; each subcommand lives in its own module under `cmd/`, except the
 //! two that describe the command line itself (`completions`, `man`).
+//! `println!` and its kin are [`console`]'s throughout (declared first, they
+//! shadow the standard ones), so no write on stdout or stderr can panic.
 
+#[macro_use]
+mod console;
 mod basis_sizes;
 mod billiards_seeds;
 mod cmd;
@@ -87,47 +91,13 @@ fn man(subcommand: Option<String>) -> anyhow::Result<ExitCode> {
     print_bytes(&out)
 }
 
-/// Writes `bytes` on stdout; a closed stdout ends the process quietly as
-/// [`end_quietly_on_broken_pipe`] does for `println!`.
+/// Writes `bytes` on stdout (see [`console::write_bytes`]).
 fn print_bytes(bytes: &[u8]) -> anyhow::Result<ExitCode> {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    match out.write_all(bytes).and_then(|()| out.flush()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => end_as_if_by_sigpipe(),
-        r => r?,
-    }
+    console::write_bytes(bytes);
     Ok(ExitCode::SUCCESS)
 }
 
-/// Ends the process as the default action of SIGPIPE would (status 141).
-fn end_as_if_by_sigpipe() -> ! {
-    let _ = signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGPIPE);
-    std::process::exit(141);
-}
-
-/// Makes a closed stdout end the process quietly, as a pipe reader closing
-/// early (`densest run ... | head -1`) would end any Unix tool: Rust ignores
-/// SIGPIPE, so a write to the closed pipe fails and `println!` panics; the
-/// panic hook turns that panic into the default action of SIGPIPE (the
-/// process ends as killed by it, which the shell reports as status 141).
-fn end_quietly_on_broken_pipe() {
-    let default_hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(move |info| {
-        let message = info
-            .payload()
-            .downcast_ref::<String>()
-            .map(String::as_str)
-            .or_else(|| info.payload().downcast_ref::<&str>().copied())
-            .unwrap_or_default();
-        if message.contains("failed printing to stdout") && message.contains("Broken pipe") {
-            end_as_if_by_sigpipe();
-        }
-        default_hook(info);
-    }));
-}
-
 fn main() -> ExitCode {
-    end_quietly_on_broken_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Shape(args) => shape::run(args),
@@ -142,12 +112,19 @@ fn main() -> ExitCode {
         Command::Completions { shell } => completions(shell),
         Command::Man { subcommand } => man(subcommand),
     };
-    match result {
+    let code = match result {
         Ok(code) => code,
         Err(e) => {
             eprintln!("densest: error: {e:#}");
             ExitCode::from(2)
         }
+    };
+    match console::finish() {
+        Some(e) => {
+            eprintln!("densest: error: cannot write to stdout: {e}");
+            ExitCode::from(2)
+        }
+        None => code,
     }
 }
 

@@ -4,7 +4,6 @@ use crate::input::shape_file::load_shape;
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use densest_shapes::{Pose, overlaps};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -58,11 +57,9 @@ pub fn run(args: OverlapArgs) -> Result<ExitCode> {
     let poses = read_poses(&args.poses)?;
     match args.bench {
         None => {
-            let stdout = std::io::stdout();
-            let mut out = std::io::BufWriter::new(stdout.lock());
-            for p in &poses {
-                writeln!(out, "{}", u8::from(overlaps(&a, &b, p)))?;
-            }
+            let lines: String =
+                poses.iter().map(|p| if overlaps(&a, &b, p) { "1\n" } else { "0\n" }).collect();
+            crate::console::write_bytes(lines.as_bytes());
         }
         Some(0) => bail!("--bench 0: the number of repetitions must be at least 1"),
         Some(reps) => {
