@@ -5,6 +5,7 @@ mod billiards;
 mod fuzz_cli;
 mod gsd;
 mod lattice;
+mod outputs;
 mod run;
 mod shapes_cli;
 mod standalone;

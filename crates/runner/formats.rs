@@ -1,5 +1,7 @@
 //! The file formats (docs/FILES.md).
 //!
+//! - [`atomic_file`]: files replaced atomically, through links, never over
+//!   a directory, device or FIFO.
 //! - [`shape_file`]: shape files (TOML, or JSON with HOOMD's keys) and the
 //!   written form of edges.
 //! - [`packing_json`]: the packing file (JSON): fields, writer, reader's
@@ -10,6 +12,7 @@
 //! - [`lattice_json`]: a point of a fixed-lattice curve as JSON.
 //! - [`containers`]: the names of the billiards containers.
 
+pub mod atomic_file;
 pub mod billiards_json;
 pub mod containers;
 pub mod gsd_export;

@@ -12,7 +12,7 @@
 use crate::billiards_seeds::{best_of, seed_params, seed_results};
 use crate::gsd_export::{DiskTrajectory, DiskTrajectoryFrame, write_disk_trajectory, write_disks};
 use crate::input::billiards_file::{Options, Plan, plan};
-use crate::output::{prepare_dir, write_atomic};
+use crate::output::{check_outputs, prepare_dir, write_atomic, write_result};
 use crate::render::{self, disks};
 use crate::seeds::{self, Bar};
 use anyhow::{Context, Result, bail};
@@ -21,7 +21,7 @@ use densest::formats::billiards_json::{self, SeedResult};
 use densest_billiards::{Disk, Observer, Packing, Progress, search};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -69,12 +69,11 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
     if let Some(dir) = &args.out {
         prepare_dir(dir)?;
     }
-    if let Some(path) = &args.svg {
-        prepare_dir(path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new(".")))?;
-        if path.is_dir() {
-            bail!("--svg {}: is a directory", path.display());
-        }
-    }
+    let outputs = output_paths(&args);
+    check_outputs(
+        &outputs.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
+        &[args.file.as_deref()].into_iter().flatten().collect::<Vec<_>>(),
+    )?;
     seeds::install_stop_handler();
     let t0 = Instant::now();
     let bar = Bar::new(plan.seeds, "seeds");
@@ -216,7 +215,17 @@ impl Observer for DiskRecorder<'_> {
     }
 }
 
-/// Writes the files `--out`, `--svg` and `--gsd` ask for.
+/// The files `--out`, `--svg` and `--gsd` ask for, in the order
+/// [`write_outputs`] writes them.
+fn output_paths(args: &BilliardsArgs) -> Vec<PathBuf> {
+    let names = ["best.json", "best.svg", "best.png", "best_grains.svg", "best_grains.png"];
+    let in_out = args.out.iter().flat_map(|dir| names.map(|name| dir.join(name)));
+    in_out.chain(args.svg.clone()).chain(args.gsd.clone()).collect()
+}
+
+/// Writes the files `--out`, `--svg` and `--gsd` ask for; best.json first
+/// and through [`write_result`], so the result is kept somewhere when it
+/// cannot be written.
 fn write_outputs(
     args: &BilliardsArgs,
     json: &str,
@@ -225,7 +234,7 @@ fn write_outputs(
     trajectory: Option<&DiskTrajectory>,
 ) -> Result<()> {
     if let Some(dir) = &args.out {
-        write_atomic(&dir.join("best.json"), json.as_bytes())?;
+        write_result(&dir.join("best.json"), json)?;
         let picture = disks::svg(best);
         write_atomic(&dir.join("best.svg"), picture.as_bytes())?;
         write_atomic(&dir.join("best.png"), &render::png(&picture)?)?;

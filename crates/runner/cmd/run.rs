@@ -14,13 +14,13 @@ use crate::basis_sizes::{self, SizeBest, best_overall, size_bests};
 use crate::gsd_export::{self, Trajectory, TrajectoryFrame};
 use crate::input::packing_file::PackingJson;
 use crate::input::run_file::{RunPlan, load_start, plan, settings_json, start_particles};
-use crate::output::{self, write_packing};
+use crate::output::{self, LockMode, write_packing};
 use crate::reference;
 use crate::seeds::{self, AscTask, Bar, SeedResult};
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use densest_asc::{Control, Neighbourhood, Observer, Packing, Phase, Progress, Structure, supercell_starts};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -66,6 +66,9 @@ pub struct RunArgs {
     no_polish: bool,
 }
 
+/// Why a run's `--out` directory is refused when another run holds it.
+const RUN_BUSY: &str = "another densest run is writing in this directory; wait for it or give another --out";
+
 /// Runs `densest run`.
 pub fn run(args: RunArgs) -> Result<ExitCode> {
     let mut plan = plan(&args.file, &args.sets, args.basis.as_deref(), args.seeds)?;
@@ -91,6 +94,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     let start = load_start(&plan)?;
     let out_dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&plan.name));
     output::prepare_dir(&out_dir)?;
+    let _lock = output::lock_dir(&out_dir, LockMode::Exclusive, RUN_BUSY)?;
+    let files = output::packing_files(&out_dir);
+    let outputs: Vec<&Path> = files.iter().map(PathBuf::as_path).chain(args.gsd.as_deref()).collect();
+    let inputs: Vec<&Path> = std::iter::once(args.file.as_path()).chain(args.start.as_deref()).collect();
+    output::check_outputs(&outputs, &inputs)?;
     seeds::install_stop_handler();
     let t0 = Instant::now();
     let bar = Bar::new(basis_sizes::task_count(&plan), "searches");
@@ -119,9 +127,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         PackingJson::new(&best.outcome.best, shape, &plan.shape.family, &plan.shape.params, Some(best.seed));
     json.interrupted = interrupted || best.outcome.interrupted;
     json.settings = Some(settings_json(&plan));
-    // A failed write still reports what was found, then the error.
-    let written = write_packing(&out_dir, &json, shape, &best.outcome.best).and_then(|()| match &args.gsd {
-        Some(gsd) => {
+    // A failed write still reports what was found, then the error; the
+    // GSD file is written even when best.json was not.
+    let written = write_packing(&out_dir, &json, shape, &best.outcome.best);
+    let gsd_written = match &args.gsd {
+        Some(gsd) => (|| {
             let trajectory = match args.trajectory {
                 Some(every) if !json.interrupted => replay(&plan, start.as_ref(), &results, best, every)?,
                 _ => None,
@@ -138,9 +148,10 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                     gsd_export::write(gsd, &json, shape)
                 }
             }
-        }
+        })()
+        .with_context(|| format!("{} was not written", gsd.display())),
         None => Ok(()),
-    });
+    };
     if args.json {
         let runs: Vec<_> = results
             .iter()
@@ -192,12 +203,17 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             println!("wrote {}/best.json, best.svg, best.png ({elapsed:.1} s)", out_dir.display());
         }
     }
-    written.map_err(|e| {
-        e.context(format!(
-            "the best packing (φ = {:.12}, N = {}, seed {}) was found but not written",
-            best.outcome.phi, best.basis, best.seed
-        ))
-    })?;
+    let failed: Vec<String> =
+        [written, gsd_written].into_iter().filter_map(|r| r.err()).map(|e| format!("{e:#}")).collect();
+    if !failed.is_empty() {
+        bail!(
+            "the best packing (φ = {:.12}, N = {}, seed {}) was found, but {}",
+            best.outcome.phi,
+            best.basis,
+            best.seed,
+            failed.join("; and ")
+        );
+    }
     Ok(if json.interrupted || seeds::stop_requested() {
         seeds::stopped_exit_code()
     } else {

@@ -134,6 +134,11 @@ pub fn verify(shape: &densest_shapes::Shape, packing: &densest_asc::Packing) -> 
     v
 }
 
+/// Whether a stated φ is the recomputed one (to 1e-12, relative).
+pub fn phi_agrees(recomputed: f64, stated: f64) -> bool {
+    (recomputed - stated).abs() <= 1e-12 * recomputed.max(1.0)
+}
+
 /// Runs `densest verify`; exits 1 when the packing has an overlap or its
 /// stated φ is wrong.
 pub fn run(args: VerifyArgs) -> Result<ExitCode> {
@@ -141,7 +146,7 @@ pub fn run(args: VerifyArgs) -> Result<ExitCode> {
     let file = read(&args.file)?;
     let (shape, packing) = file.to_packing(&name)?;
     let v = verify(&shape, &packing);
-    let phi_ok = (v.phi - file.phi).abs() <= 1e-12 * v.phi.max(1.0);
+    let phi_ok = phi_agrees(v.phi, file.phi);
     let area_ok = (shape.area() - file.shape.area).abs() <= 1e-12 * shape.area();
     let mismatch = family_mismatch(&file.shape, &shape, &name);
     let ok = v.overlapping_pairs == 0 && phi_ok && area_ok && mismatch.is_none();

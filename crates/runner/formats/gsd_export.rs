@@ -20,9 +20,10 @@
 //! dimensions, type and shape are written in the first frame only (the
 //! HOOMD schema's readers take them from there).
 
+use crate::formats::atomic_file::write_atomic_with;
 use crate::formats::gsd_frame::Float32Frame;
 use crate::formats::packing_json::PackingJson;
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Result, anyhow, bail};
 use densest_asc::{Neighbourhood, Packing, Phase};
 use densest_shapes::{Edge, Motion, Shape, Vec2, overlaps};
 use hoomd_gsd::file_layer::GsdFile;
@@ -257,7 +258,9 @@ impl PolygonFrame {
                 .map(|t| [(t / 2.0).cos() as f32, 0.0, 0.0, (t / 2.0).sin() as f32])
                 .collect(),
         };
-        let (scale, unscaled_overlaps) = overlap_free_scale(|s| overlapping_pairs(shape, &frame_at(s)))?;
+        let exact = exact_overlaps([a, b], &positions, &thetas, shape);
+        let (scale, unscaled_overlaps) =
+            overlap_free_scale(exact, |s| overlapping_pairs(shape, &frame_at(s)))?;
         let float32 = frame_at(scale);
         Ok(PolygonFrame { a, b, rotation, positions, thetas, scale, unscaled_overlaps, float32 })
     }
@@ -284,12 +287,27 @@ impl PolygonFrame {
     }
 }
 
+/// Overlapping pairs (each unordered pair of images once) of the exact
+/// packing: lattice vectors `lattice`, centroids `positions`, angles
+/// `thetas`.
+fn exact_overlaps(lattice: [Vec2; 2], positions: &[[f64; 2]], thetas: &[f64], shape: &Shape) -> usize {
+    let [a, b] = lattice;
+    let matrix = nalgebra::Matrix2::new(a.x, b.x, a.y, b.y);
+    let Some(inv) = matrix.try_inverse() else { return usize::MAX };
+    let frac = positions.iter().map(|p| densest_asc::wrap_unit(inv * Vec2::new(p[0], p[1]))).collect();
+    pairs_overlapping(&Packing { lattice: matrix, frac, angle: thetas.to_vec() }, shape)
+}
+
 /// Overlapping pairs (each unordered pair of images once) of the packing a
 /// reader of `frame`'s float32 values sees, under the exact predicate.
 pub fn overlapping_pairs(shape: &Shape, frame: &Float32Frame) -> usize {
-    let Ok(packing) = frame.to_packing() else { return usize::MAX };
+    frame.to_packing().map_or(usize::MAX, |packing| pairs_overlapping(&packing, shape))
+}
+
+/// Overlapping pairs of `packing` (each unordered pair of images once).
+fn pairs_overlapping(packing: &Packing, shape: &Shape) -> usize {
     let mut count = 0;
-    Neighbourhood::new(&packing, shape.circumradius()).for_each_pair(|_, _, pose| {
+    Neighbourhood::new(packing, shape.circumradius()).for_each_pair(|_, _, pose| {
         count += usize::from(overlaps(shape, shape, &pose));
     });
     count
@@ -307,17 +325,20 @@ const SCALE_BISECTIONS: usize = 12;
 
 /// The smallest factor found by which the box and positions are scaled out
 /// so that `overlaps(factor)`, the number of overlapping pairs of the
-/// float32 values at that factor, is zero: 1 when it is already zero, else
-/// the first of `1 + 2^k·2⁻²⁴` (k = 0, 1, ...) that is, narrowed by
-/// bisection from the one before (keeping an overlap-free end). Also returns
-/// the overlapping pairs at factor 1.
-pub fn overlap_free_scale(mut overlaps: impl FnMut(f64) -> usize) -> Result<(f64, usize)> {
+/// float32 values at that factor, is at most `exact`, the number the exact
+/// values have (zero for a packing without overlaps): rounding to float32
+/// is undone, but an overlap of the packing itself is kept, never scaled
+/// away. The factor is 1 when it already is, else the first of
+/// `1 + 2^k·2⁻²⁴` (k = 0, 1, ...) that is, narrowed by bisection from the
+/// one before (keeping a good end). Also returns the overlapping pairs at
+/// factor 1.
+pub fn overlap_free_scale(exact: usize, mut overlaps: impl FnMut(f64) -> usize) -> Result<(f64, usize)> {
     let at_one = overlaps(1.0);
-    if at_one == 0 {
-        return Ok((1.0, 0));
+    if at_one <= exact {
+        return Ok((1.0, at_one));
     }
     let (mut lo, mut hi) = (1.0, 1.0 + SCALE_STEP);
-    while overlaps(hi) != 0 {
+    while overlaps(hi) > exact {
         lo = hi;
         hi = 1.0 + 2.0 * (hi - 1.0);
         if hi > MAX_SCALE {
@@ -326,32 +347,23 @@ pub fn overlap_free_scale(mut overlaps: impl FnMut(f64) -> usize) -> Result<(f64
     }
     for _ in 0..SCALE_BISECTIONS {
         let mid = 0.5 * (lo + hi);
-        if overlaps(mid) == 0 { hi = mid } else { lo = mid }
+        if overlaps(mid) <= exact { hi = mid } else { lo = mid }
     }
     Ok((hi, at_one))
 }
 
 /// Writes a HOOMD-schema GSD file through `frames` (which ends each frame
-/// it writes), to a temporary name that is renamed into place.
+/// it writes) to `path` atomically, as [`write_atomic_with`] does: a
+/// symbolic link is written through, a path that is not a regular file is
+/// refused, errors name `path`.
 fn write_atomic_gsd(path: &Path, frames: impl FnOnce(&mut GsdFile) -> Result<()>) -> Result<()> {
-    let name = path.display().to_string();
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create directory", dir.display()))?;
-    let file_name = path.file_name().ok_or_else(|| anyhow!("{name}: not a file path"))?;
-    let tmp = dir.join(format!(".{}.tmp{}", file_name.to_string_lossy(), std::process::id()));
-    let result = (|| -> Result<()> {
+    write_atomic_with(path, |tmp| {
         let version = env!("CARGO_PKG_VERSION");
-        let mut f = GsdFile::create(&tmp, &format!("densest {version}"), "hoomd", (1, 4))?;
+        let mut f = GsdFile::create(tmp, &format!("densest {version}"), "hoomd", (1, 4))?;
         frames(&mut f)?;
         f.sync_all()?;
         Ok(())
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(anyhow!("{}: {e:#}", tmp.display()));
-    }
-    std::fs::rename(&tmp, path).with_context(|| format!("{name}: cannot rename into place"))?;
-    Ok(())
+    })
 }
 
 /// A string as a null-padded row of `W` bytes (GSD's string-array layout).

@@ -207,7 +207,7 @@ impl ExactDisks {
             scale,
             centre,
         };
-        let (scale, unscaled) = overlap_free_scale(|s| frame_at(s).overlaps(container))?;
+        let (scale, unscaled) = overlap_free_scale(0, |s| frame_at(s).overlaps(container))?;
         let radii = disks.iter().map(|d| d.r).collect();
         let float32 = frame_at(scale);
         Ok(ExactDisks { container, lx, ly, xy, positions, radii, unscaled, float32 })
