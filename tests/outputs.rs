@@ -268,3 +268,144 @@ fn a_full_stdout_is_the_one_line_error_not_a_panic() {
     }
     assert!(out.join("best.json").exists(), "the run's files are written before its output");
 }
+
+/// The kinds of thing an output path can be, made at `path` beside the
+/// input `input`.
+const PATH_KINDS: [&str; 11] = [
+    "missing",
+    "missing in new directories",
+    "regular file",
+    "directory",
+    "fifo",
+    "link to a file",
+    "dangling link",
+    "link loop",
+    "link to the input",
+    "hard link to the input",
+    "under a regular file",
+];
+
+/// Makes an output path of `kind` in `dir`; returns it.
+fn output_of_kind(dir: &Path, kind: &str, input: &Path) -> PathBuf {
+    let path = dir.join("out.gsd");
+    match kind {
+        "missing" => {}
+        "missing in new directories" => return dir.join("a/b/out.gsd"),
+        "regular file" => std::fs::write(&path, "old").unwrap(),
+        "directory" => std::fs::create_dir(&path).unwrap(),
+        "fifo" => assert!(Command::new("mkfifo").arg(&path).status().unwrap().success()),
+        "link to a file" => {
+            std::fs::write(dir.join("target.gsd"), "old").unwrap();
+            std::os::unix::fs::symlink("target.gsd", &path).unwrap();
+        }
+        "dangling link" => std::os::unix::fs::symlink("nowhere.gsd", &path).unwrap(),
+        "link loop" => std::os::unix::fs::symlink("out.gsd", &path).unwrap(),
+        "link to the input" => std::os::unix::fs::symlink(input, &path).unwrap(),
+        "hard link to the input" => std::fs::hard_link(input, &path).unwrap(),
+        "under a regular file" => {
+            std::fs::write(dir.join("plain"), "").unwrap();
+            return dir.join("plain/out.gsd");
+        }
+        _ => unreachable!("{kind}"),
+    }
+    path
+}
+
+#[test]
+fn every_kind_of_output_path_is_written_safely_or_refused_by_name() {
+    for kind in PATH_KINDS {
+        for command in ["convert", "run"] {
+            let dir = scratch(&format!("kinds/{command}-{}", kind.replace(' ', "-")));
+            let input = dir.join("in.json");
+            std::fs::copy(root().join(OCTAGON), &input).unwrap();
+            let path = output_of_kind(&dir, kind, &input);
+            let before = std::fs::symlink_metadata(&path).ok().map(|m| m.file_type());
+            let o = match command {
+                "convert" => densest(&["convert", s(&input), "--gsd", s(&path)]),
+                _ => densest(&[
+                    "run",
+                    "runs/octagon_N1.toml",
+                    "--start",
+                    s(&input),
+                    "--seeds",
+                    "1",
+                    "--out",
+                    s(&dir.join("out")),
+                    "--gsd",
+                    s(&path),
+                ]),
+            };
+            let err = stderr(&o);
+            assert!(!err.contains("panicked") && !err.contains(".tmp"), "{command} {kind}: {err}");
+            assert_eq!(
+                std::fs::read(&input).unwrap(),
+                std::fs::read(root().join(OCTAGON)).unwrap(),
+                "{kind}"
+            );
+            let after = std::fs::symlink_metadata(&path).ok().map(|m| m.file_type());
+            match o.status.code() {
+                Some(0) => {
+                    let written = std::fs::canonicalize(&path).unwrap();
+                    assert_eq!(GsdFile::open(&written, Mode::Read).unwrap().schema(), "hoomd", "{kind}");
+                    if before.is_some_and(|t| t.is_symlink()) {
+                        assert!(after.unwrap().is_symlink(), "{command} {kind}: the link is kept");
+                    }
+                }
+                Some(2) => {
+                    assert!(err.contains(s(&path)) && err.lines().count() == 1, "{command} {kind}: {err}");
+                    assert_eq!(before, after, "{command} {kind}: a refused output is left as it was");
+                    assert!(
+                        !dir.join("out/best.json").exists(),
+                        "{command} {kind}: refused before the search"
+                    );
+                }
+                code => panic!("{command} {kind}: exit {code:?}: {err}"),
+            }
+            let refused = [
+                "directory",
+                "fifo",
+                "link loop",
+                "link to the input",
+                "hard link to the input",
+                "under a regular file",
+            ];
+            assert_eq!(o.status.code() == Some(2), refused.contains(&kind), "{command} {kind}: {err}");
+        }
+    }
+}
+
+#[test]
+fn a_sweep_and_a_lattice_curve_never_write_over_their_input_or_a_directory() {
+    let dir = scratch("sweep-self");
+    // A sweep file named as the workflow file the sweep writes beside it.
+    let file = dir.join("workflow.toml");
+    std::fs::copy(root().join("shapes/octagon.toml"), &file).unwrap();
+    let o = densest(&[
+        "sweep",
+        s(&file),
+        "--param",
+        "sides=5,6",
+        "--seeds",
+        "1",
+        "--basis",
+        "1",
+        "--out",
+        s(&dir),
+    ]);
+    assert_refused(&o, &["workflow.toml", "input"]);
+    assert_eq!(std::fs::read(&file).unwrap(), std::fs::read(root().join("shapes/octagon.toml")).unwrap());
+    let out = scratch("lattice-dir");
+    std::fs::create_dir(out.join("lattice.svg")).unwrap();
+    let o = densest(&[
+        "lattice",
+        "--shape",
+        "ellipse",
+        "--lattice",
+        "square",
+        "--aspect-range",
+        "1:2:3",
+        "--out",
+        s(&out),
+    ]);
+    assert_refused(&o, &["lattice.svg", "not a regular file"]);
+}

@@ -14,7 +14,7 @@
 
 use crate::input::numbers::{Range, parse_positive};
 use crate::input::shape_file::{load_shape, parse_sets};
-use crate::output::{prepare_dir, write_atomic};
+use crate::output::{check_outputs, prepare_dir, write_atomic};
 use crate::render::lattice_plot::{CurvePoint as PlotPoint, Extremum, LatticePlot, lattice_plot};
 use crate::seeds::{self, Bar, run_items};
 use anyhow::{Context, Result, anyhow, bail};
@@ -232,6 +232,8 @@ fn sweep(
     start: Instant,
 ) -> Result<ExitCode> {
     prepare_dir(&args.out)?;
+    let files = ["lattice.csv", "singular.csv", "lattice.svg"].map(|f| args.out.join(f));
+    check_outputs(&files.each_ref().map(PathBuf::as_path), &[])?;
     seeds::install_stop_handler();
     let bar = Bar::new(xs.len() as u64, "aspect ratios");
     let computed = run_items(xs, &bar, |&x| curve_point(&body.curve, lattice, x));

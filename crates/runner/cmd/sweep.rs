@@ -37,7 +37,7 @@ use crate::input::sweep_file::{
     SweepSpec, check_basis, check_seed_particles, check_seeds, cli_sizes, from_command_line, parse_sweep,
 };
 use crate::input::{Kind, read_toml};
-use crate::output::{DirLock, LockMode, lock_dir, prepare_dir, write_atomic, write_packing};
+use crate::output::{DirLock, LockMode, check_outputs, lock_dir, prepare_dir, write_atomic, write_packing};
 use crate::reference;
 use crate::seeds::{self, Bar};
 use anyhow::{Context, Result, anyhow, bail};
@@ -94,6 +94,24 @@ const BUSY: &str = "another `densest sweep` is running in this sweep directory (
 /// The files of a point that come from its result.
 const POINT_OUTPUTS: [&str; 4] = [RESULT, "best.json", "best.svg", "best.png"];
 
+/// The files a sweep writes at the top of its directory.
+const SWEEP_FILES: [&str; 7] = [
+    "sweep.json",
+    "workflow.toml",
+    "sweep.csv",
+    "sweep.svg",
+    "sweep.png",
+    "contact_sheet.svg",
+    "contact_sheet.png",
+];
+
+/// Refuses, before any point runs, a sweep whose files in `dir` would
+/// replace its own sweep file, a directory, device or FIFO.
+fn check_sweep_outputs(dir: &Path, file: &Path) -> Result<()> {
+    let paths = SWEEP_FILES.map(|f| dir.join(f));
+    check_outputs(&paths.each_ref().map(PathBuf::as_path), &[file])
+}
+
 /// Runs `densest sweep`.
 pub fn run(args: SweepArgs) -> Result<ExitCode> {
     if let Some(point) = &args.point {
@@ -145,6 +163,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     if let Some(dir) = &args.workspace {
         prepare_dir(dir)?;
         let _lock = lock_dir(dir, LockMode::Exclusive, BUSY)?;
+        check_sweep_outputs(dir, file)?;
         let points = prepare(&spec, dir, args.recompute)?;
         println!("wrote a row workspace with {} points in {}", points.len(), dir.display());
         println!("submit it with:  cd {} && row submit", dir.display());
@@ -154,6 +173,7 @@ pub fn run(args: SweepArgs) -> Result<ExitCode> {
     let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(name));
     prepare_dir(&dir)?;
     let _lock: DirLock = lock_dir(&dir, LockMode::Exclusive, BUSY)?;
+    check_sweep_outputs(&dir, file)?;
     let points = prepare(&spec, &dir, args.recompute)?;
     seeds::install_stop_handler();
     let t0 = Instant::now();

@@ -6,7 +6,9 @@
 //! swapped if they are left-handed) before writing; a 2D box has `Lz = 0`.
 //! Rounding to float32 can make touching particles overlap, so the box and
 //! positions (not the shape) are scaled out by the smallest factor found
-//! that leaves the float32 values overlap-free under the exact predicate,
+//! that leaves the float32 values overlap-free under the exact predicate
+//! (or with no more overlaps than the exact values, for a packing written
+//! with its overlaps: rounding is undone, an overlap never scaled away),
 //! `log/densest/scale` (1 when rounding made no overlap; the overlapping
 //! pairs the unscaled float32 values would have are
 //! `log/densest/unscaled_float32_overlaps`). The shape goes
