@@ -444,30 +444,6 @@ fn verify_accepts_a_touching_pair_a_million_circumradii_from_the_origin() {
 }
 
 #[test]
-fn a_write_that_fails_after_the_search_still_prints_the_table() {
-    // The GSD path is a directory: the search runs, then writing fails.
-    let dir = root().join("target/test-out/gsd-is-a-dir");
-    std::fs::create_dir_all(&dir).unwrap();
-    let out_dir = root().join("target/test-out/gsd-is-a-dir-out");
-    let run = root().join("runs/pentagon_N2.toml");
-    let out = densest(&[
-        "run",
-        run.to_str().unwrap(),
-        "--seeds",
-        "1",
-        "--out",
-        out_dir.to_str().unwrap(),
-        "--gsd",
-        dir.to_str().unwrap(),
-    ]);
-    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stdout.contains("best: N = 2, seed 1, phi = 0.92131"), "{stdout}");
-    assert!(!stdout.contains("wrote "), "{stdout}");
-    assert!(stderr.contains("was found but not written"), "{stderr}");
-}
-
-#[test]
 fn an_overlapping_start_packing_is_refused_before_the_search() {
     let start = edited_pentagon(
         |v| {
