@@ -134,7 +134,7 @@ fn data_files_can_be_replaced_at_run_time() {
     let cases = dir.join("cases.toml");
     std::fs::write(
         &cases,
-        "[[case]]\nname = \"mine\"\nrun = \"runs/octagon_N1.toml\"\nreference = \"ajt-octagon\"\nseeds = 1\ntolerance = 1.0\n",
+        "[[case]]\nname = \"mine\"\nrun = \"(built-in)/runs/octagon_N1.toml\"\nreference = \"ajt-octagon\"\nseeds = 1\ntolerance = 1.0\n",
     )
     .unwrap();
     let out = densest(&["check", "--cases", cases.to_str().unwrap(), "mine"]);
@@ -160,6 +160,74 @@ fn data_files_can_be_replaced_at_run_time() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("\"ajt-octagon\" is not in") && stderr.contains("tables.toml"), "{stderr}");
+}
+
+/// `densest check --cases FILE NAME...` run from `cwd`: exit code, stdout, stderr.
+fn check_cases(cwd: &Path, cases: &Path, names: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_densest"))
+        .args(["check", "--cases", cases.to_str().unwrap()])
+        .args(names)
+        .current_dir(cwd)
+        .output()
+        .unwrap();
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    (out.status.code(), text(&out.stdout), text(&out.stderr))
+}
+
+#[test]
+fn a_case_file_that_would_check_nothing_or_wrongly_is_refused() {
+    let tmp = fresh_temp("bad-cases");
+    let dir = tmp.path();
+    let case = |extra: &str| {
+        format!(
+            "[[case]]\nname = \"bad\"\nrun = \"x.toml\"\nreference = \"ajt-octagon\"\nseeds = 1\n{extra}\n"
+        )
+    };
+    let bad = [
+        ("empty.toml", String::new(), "no cases"),
+        ("comments.toml", "# only a comment\n".to_string(), "no cases"),
+        ("negative.toml", case("tolerance = -1.0"), "case bad: tolerance = -1: must be a finite number >= 0"),
+        ("nan.toml", case("tolerance = nan"), "case bad: tolerance = NaN: must be a finite number >= 0"),
+        ("infinite.toml", case("tolerance = inf"), "case bad: tolerance = inf: must be a finite number >= 0"),
+        (
+            "both.toml",
+            case("tolerance = 0.0\nbilliards = { container = \"square\", n = 2 }"),
+            "case bad: gives both `run` and `billiards`",
+        ),
+        ("no-seeds.toml", case("tolerance = 0.0").replace("seeds = 1", "seeds = 0"), "case bad: seeds = 0"),
+        ("not-toml.toml", "[[case]\n".to_string(), "not-toml.toml: TOML parse error"),
+    ];
+    for (file, text, message) in bad {
+        let path = dir.join(file);
+        std::fs::write(&path, text).unwrap();
+        let (code, stdout, stderr) = check_cases(dir, &path, &[]);
+        assert_eq!(code, Some(2), "{file}: {stdout}{stderr}");
+        assert!(stderr.contains(&path.display().to_string()) && stderr.contains(message), "{file}: {stderr}");
+        assert!(!stdout.contains("case "), "{file}: nothing runs: {stdout}");
+    }
+}
+
+#[test]
+fn case_paths_resolve_against_the_case_file_not_the_working_directory() {
+    let tmp = fresh_temp("case-paths");
+    let dir = tmp.path();
+    let cases_dir = dir.join("cases");
+    std::fs::create_dir_all(&cases_dir).unwrap();
+    std::fs::copy(root().join("shapes/octagon.toml"), cases_dir.join("my_octagon.toml")).unwrap();
+    let cases = cases_dir.join("cases.toml");
+    std::fs::write(
+        &cases,
+        "[[case]]\nname = \"mine\"\nrun = \"my_octagon.toml\"\nbasis = \"1\"\nreference = \"ajt-octagon\"\nseeds = 1\ntolerance = 1e-6\n",
+    )
+    .unwrap();
+    // From the source tree, which has no my_octagon.toml.
+    let (code, stdout, stderr) = check_cases(&root(), &cases, &["mine"]);
+    assert_eq!(code, Some(0), "{stdout}{stderr}");
+    assert!(stdout.lines().any(|l| l.starts_with("mine ") && l.ends_with(" ok")), "{stdout}");
+    // The project's own case file, given from elsewhere, finds its run files.
+    let (code, stdout, stderr) = check_cases(dir, &root().join("tests/check.toml"), &["octagon-N1"]);
+    assert_eq!(code, Some(0), "{stdout}{stderr}");
+    assert!(stdout.lines().any(|l| l.starts_with("octagon-N1 ") && l.ends_with(" ok")), "{stdout}");
 }
 
 #[test]

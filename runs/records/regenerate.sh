@@ -47,11 +47,12 @@ cases=tests/check_records.toml.tmp
   echo "# \`densest check\` case, run at its basis size N (with N's divisors, which"
   echo "# reproduces the N = 1…6 search's packing at N)."
   for name in $GATHERED; do
-    shape=$(sed -n 's/^shape = "\.\.\/\.\.\/\(.*\)"$/\1/p' "runs/records/$name.toml")
+    # Paths relative to tests/, where the case file lies.
+    shape=$(sed -n 's/^shape = "\.\.\/\.\.\/\(.*\)"$/..\/\1/p' "runs/records/$name.toml")
     if [ -z "$shape" ]; then
-      # A sweep over a run file: its shape file, from the repository root.
+      # A sweep over a run file: that file.
       run=$(sed -n 's/^run = "\(.*\)"$/\1/p' "runs/records/$name.toml")
-      shape=$(realpath -m --relative-to=. "runs/records/$run")
+      shape=$(realpath -m --relative-to=tests "runs/records/$run")
     fi
     tail -n +2 "runs/records/$name/sweep.csv" | awk -F, -v sweep="$name" -v shape="$shape" -v quick=" $QUICK " '
       {

@@ -4,10 +4,13 @@
 //! sizes, searched as `densest run` does) with its tabulated value from the
 //! project's copy of the seed tables, or with the record it must reach.
 //!
-//! The built-in cases run the built-in copies of their run files, so an
-//! installed binary checks itself anywhere. Cases from another file
-//! (`--cases`, or `DENSEST_CHECK_CASES`) name run files relative to the
-//! working directory, falling back to the built-in copies.
+//! A case names its run file relative to the case file's directory (or as
+//! `(built-in)/runs/...`, a compiled-in copy). The built-in cases live in
+//! `(built-in)/tests/`, so their run files are the built-in copies and an
+//! installed binary checks itself anywhere; a case file given instead
+//! (`--cases`, or `DENSEST_CHECK_CASES`) works from any working directory.
+//! A case file with no case, a tolerance that is negative or not a number,
+//! or a case naming both `run` and `billiards` (or neither) is refused.
 
 use crate::basis_sizes;
 use crate::billiards_seeds;
@@ -40,6 +43,9 @@ pub struct CheckArgs {
 #[serde(deny_unknown_fields)]
 struct Case {
     name: String,
+    /// The case file's directory, against which `run` resolves.
+    #[serde(skip)]
+    dir: PathBuf,
     /// The run file or shape file of an ASC case.
     #[serde(default)]
     run: Option<PathBuf>,
@@ -96,13 +102,36 @@ struct Cases {
 
 impl Case {
     /// An ASC case's plan: its file with its parameters, sizes and seeds.
-    fn plan(&self, builtin: bool) -> Result<crate::input::run_file::RunPlan> {
+    fn plan(&self) -> Result<crate::input::run_file::RunPlan> {
         let Some(run) = &self.run else {
             bail!("case {}: give `run` (an ASC case) or `billiards`", self.name);
         };
         let sets: Vec<String> = self.set.iter().map(|(k, v)| format!("{k}={v}")).collect();
-        plan(&resolve(run, builtin), &sets, self.basis.as_deref(), Some(self.seeds))
+        plan(&resolve(&self.dir, run), &sets, self.basis.as_deref(), Some(self.seeds))
             .map_err(|e| anyhow!("case {}: {e:#}", self.name))
+    }
+
+    /// Refuses what the case file's schema cannot: a tolerance that is
+    /// negative or not a number, a non-finite floor, no seeds, and a case
+    /// that is neither or both of an ASC case and a billiards case.
+    fn validate(&self, file: &str) -> Result<()> {
+        let name = &self.name;
+        if !(self.tolerance >= 0.0 && self.tolerance.is_finite()) {
+            bail!("{file}: case {name}: tolerance = {}: must be a finite number >= 0", self.tolerance);
+        }
+        if let Some(floor) = self.floor.filter(|f| !f.is_finite()) {
+            bail!("{file}: case {name}: floor = {floor}: must be a finite number");
+        }
+        if self.seeds == 0 {
+            bail!("{file}: case {name}: seeds = 0: must be at least 1");
+        }
+        match (&self.run, &self.billiards) {
+            (Some(_), Some(_)) => {
+                bail!("{file}: case {name}: gives both `run` and `billiards`; a case is one or the other")
+            }
+            (None, None) => bail!("{file}: case {name}: give `run` (an ASC case) or `billiards`"),
+            _ => Ok(()),
+        }
     }
 
     /// The density the case compares with: the tabulated value, or for a
@@ -120,9 +149,21 @@ impl Case {
     }
 }
 
-/// Parses a case file.
+/// Parses and checks a case file named `name` (its path: its run files
+/// resolve against its directory). A file with no case is an error, so a
+/// wrong file cannot check nothing and pass.
 fn parse_cases(name: &str, text: &str) -> Result<Vec<Case>> {
-    Ok(toml::from_str::<Cases>(text).map_err(|e| anyhow!("{name}: {e}"))?.case)
+    let mut cases =
+        toml::from_str::<Cases>(text).map_err(|e| anyhow!("{name}: {}", e.to_string().trim_end()))?.case;
+    if cases.is_empty() {
+        bail!("{name}: no cases (a case file lists them as [[case]] tables)");
+    }
+    let dir = Path::new(name).parent().map(Path::to_path_buf).unwrap_or_default();
+    for case in &mut cases {
+        case.validate(name)?;
+        case.dir = dir.clone();
+    }
+    Ok(cases)
 }
 
 /// Slack above an optimum allowed for rounding of the tabulated value
@@ -146,8 +187,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     }
     for wanted in &args.names {
         if !cases.iter().any(|c| &c.name == wanted) {
-            let known: Vec<&str> = cases.iter().map(|c| c.name.as_str()).collect();
-            bail!("no case named {wanted:?} in {name} (known: {})", known.join(", "));
+            bail!("no case named {wanted:?} in {name} ({})", known_names(&cases));
         }
     }
     let selected: Vec<&Case> = cases
@@ -164,7 +204,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
         let t0 = Instant::now();
         let (found, tab) = match &case.billiards {
             Some(b) => billiards_case(b, case.seeds)?,
-            None => asc_case(case, builtin)?,
+            None => asc_case(case)?,
         };
         let diff = found - tab;
         let ok = match case.kind {
@@ -206,10 +246,22 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The case names in a few words: every name of a short list; of a long
+/// one (the built-in cases and records), the first few and the count.
+fn known_names(cases: &[Case]) -> String {
+    const SHOWN: usize = 12;
+    let names: Vec<&str> = cases.iter().take(SHOWN).map(|c| c.name.as_str()).collect();
+    if cases.len() <= SHOWN {
+        format!("known: {}", names.join(", "))
+    } else {
+        format!("known: {}, … and {} more", names.join(", "), cases.len() - SHOWN)
+    }
+}
+
 /// An ASC case's best density and the density it is compared with.
-fn asc_case(case: &Case, builtin: bool) -> Result<(f64, f64)> {
+fn asc_case(case: &Case) -> Result<(f64, f64)> {
     let tab = case.compared()?;
-    let plan = case.plan(builtin)?;
+    let plan = case.plan()?;
     let bar = Bar::new(basis_sizes::task_count(&plan), "searches");
     let results = basis_sizes::search(&plan, None, Some(tab), &bar);
     bar.finish();
@@ -244,12 +296,12 @@ fn best_known(container: &str, n: usize) -> Result<f64> {
         .ok_or_else(|| anyhow!("{name}: no best-known density for {n} disks in the {container}"))
 }
 
-/// Where a case's run file is read: among the built-in copies for the
-/// built-in cases; else the path as given, or its built-in copy when there
-/// is no such file.
-fn resolve(p: &Path, builtin: bool) -> PathBuf {
-    let copy = data::builtin_path(&p.to_string_lossy());
-    if builtin || (!p.exists() && data::builtin(&copy).is_some()) { copy } else { p.to_path_buf() }
+/// Where a case's run file is read: a path naming a built-in copy
+/// (`(built-in)/...`) or an absolute path as given, else the path relative
+/// to the case file's directory `dir` (for the built-in cases, a directory
+/// among the built-in copies).
+fn resolve(dir: &Path, p: &Path) -> PathBuf {
+    if data::builtin(p).is_some() || p.is_absolute() { p.to_path_buf() } else { dir.join(p) }
 }
 
 #[cfg(test)]
@@ -275,9 +327,36 @@ mod tests {
                 assert!(best_known(&b.container, b.n).is_ok(), "{}", case.name);
                 continue;
             }
-            assert!(data::builtin(&resolve(case.run.as_ref().unwrap(), true)).is_some(), "{}", case.name);
-            case.plan(true).unwrap();
+            assert!(
+                data::builtin(&resolve(&case.dir, case.run.as_ref().unwrap())).is_some(),
+                "{}",
+                case.name
+            );
+            case.plan().unwrap();
             assert!(case.compared().unwrap() > 0.0, "{}", case.name);
         }
+    }
+
+    /// A case file that would check nothing, or check with a meaningless
+    /// tolerance or an ignored field, is an error naming the file and case.
+    #[test]
+    fn case_files_are_checked_before_any_case_runs() {
+        let case = |extra: &str| format!("[[case]]\nname = \"c\"\nrun = \"r.toml\"\nseeds = 2\n{extra}\n");
+        let error = |text: &str| parse_cases("dir/cases.toml", text).unwrap_err().to_string();
+        assert_eq!(error(""), "dir/cases.toml: no cases (a case file lists them as [[case]] tables)");
+        for (tolerance, shown) in [("-1e-9", "-0.000000001"), ("nan", "NaN"), ("-inf", "-inf")] {
+            assert_eq!(
+                error(&case(&format!("tolerance = {tolerance}"))),
+                format!("dir/cases.toml: case c: tolerance = {shown}: must be a finite number >= 0")
+            );
+        }
+        assert!(
+            error(&case("tolerance = 0.0\nbilliards = { container = \"circle\", n = 3 }"))
+                .contains("case c: gives both `run` and `billiards`")
+        );
+        let cases = parse_cases("dir/cases.toml", &case("tolerance = 0.0")).unwrap();
+        assert_eq!(resolve(&cases[0].dir, cases[0].run.as_ref().unwrap()), Path::new("dir/r.toml"));
+        let builtin = data::builtin_path("runs/pentagon_N2.toml");
+        assert_eq!(resolve(Path::new("dir"), &builtin), builtin);
     }
 }
