@@ -149,6 +149,162 @@ fn check_rejects_unknown_case_names() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("no case named"));
 }
 
+/// `densest run` with stdout and stderr captured (stderr is then not a
+/// terminal, as in a log): exit code, stdout, stderr.
+fn run_logged(args: &[&str]) -> (Option<i32>, String, String) {
+    let mut all = vec!["run"];
+    all.extend_from_slice(args);
+    let out = densest(&all);
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_log_gets_one_line_per_finished_basis_size() {
+    let out = root().join("target/test-out/log-lines");
+    let (code, stdout, stderr) =
+        run_logged(&["shapes/octagon.toml", "--basis", "2", "--seeds", "1", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let lines: Vec<&str> = stderr.lines().filter(|l| l.contains(" done (")).collect();
+    assert_eq!(lines.len(), 2, "{stderr}");
+    assert!(lines[0].starts_with("densest: N = 1 done (1 of 2 sizes): best φ = 0.9"), "{stderr}");
+    assert!(lines[1].starts_with("densest: N = 2 done (2 of 2 sizes): best φ = 0.9"), "{stderr}");
+    assert!(lines.iter().all(|l| l.ends_with(" s CPU")), "{stderr}");
+    assert!(stdout.contains("CPU s"), "{stdout}");
+}
+
+#[test]
+fn a_log_gets_one_line_per_finished_billiards_seed() {
+    let out = root().join("target/test-out/log-lines-billiards");
+    let args =
+        ["billiards", "--container", "square", "--n", "5", "--seeds", "2", "--out", out.to_str().unwrap()];
+    let run = densest(&args);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
+    for seed in [0, 1] {
+        let line = format!("densest: seed {seed} done: φ = 0.6737651");
+        assert_eq!(
+            stderr.lines().filter(|l| l.starts_with(&line) && l.ends_with(" s wall")).count(),
+            1,
+            "{stderr}"
+        );
+    }
+}
+
+#[test]
+fn the_seconds_reported_are_cpu_time_not_wall_time_per_slice() {
+    // Four seeds on four threads sharing one core: each slice waits for
+    // the other threads, so wall time per slice is about four times the
+    // seed's time on the core. The seeds' seconds cannot add up to more
+    // than the one core gave in the run's wall time.
+    let out_dir = root().join("target/test-out/cpu-seconds");
+    let out = Command::new("taskset")
+        .args(["-c", "0", env!("CARGO_BIN_EXE_densest"), "run", "runs/octagon_N1.toml", "--seeds", "4"])
+        .args(["--json", "--out", out_dir.to_str().unwrap()])
+        .env("RAYON_NUM_THREADS", "4")
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let wall = v["elapsed_s"].as_f64().unwrap();
+    let seeds: f64 = v["runs"].as_array().unwrap().iter().map(|r| r["elapsed_s"].as_f64().unwrap()).sum();
+    assert!(seeds > 0.0 && seeds <= wall * 1.02 + 0.02, "seeds' seconds {seeds} on one core in {wall} s");
+    let size: f64 = v["sizes"][0]["elapsed_s"].as_f64().unwrap();
+    assert!((size - seeds).abs() < 1e-9, "{size} vs {seeds}");
+}
+
+#[test]
+fn the_reference_is_printed_with_its_source_and_the_touching_slack_explained() {
+    let out = root().join("target/test-out/reference-source");
+    let (code, stdout, stderr) =
+        run_logged(&["runs/pentagon_N2.toml", "--seeds", "1", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(
+        stdout.contains(
+            "reference: phi = 0.921310674167, Atkinson-Jiao-Torquato 2012 (PRE 86, 031302; arXiv text 001), \
+             Sec. I (seed tables: ajt-pentagon)"
+        ),
+        "{stdout}"
+    );
+    // Seed 1 ends a hair above the optimum: contacts touch within the tolerance.
+    let line = stdout.lines().find(|l| l.starts_with("found − reference = +")).expect(&stdout);
+    assert!(line.contains("less than the touching tolerance") && line.contains("1e-12"), "{line}");
+}
+
+#[test]
+fn a_run_stopped_by_its_cycle_limit_before_converging_says_so() {
+    let dir = root().join("target/test-out/cycle-limit");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("octagon_short.toml");
+    let shape = root().join("shapes/octagon.toml");
+    let text =
+        format!("shape = {:?}\nbasis = 1\nquenches = 1\n[main]\nmax_cycles = 30\n", shape.to_str().unwrap());
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("out");
+    let args = [file.to_str().unwrap(), "--seeds", "1", "--no-fine-tune", "--out", out.to_str().unwrap()];
+    let (code, stdout, stderr) = run_logged(&args);
+    assert_eq!(code, Some(0), "{stderr}");
+    let note = stdout.lines().find(|l| l.starts_with("note: N = 1, seed 1: the main stage")).expect(&stdout);
+    assert!(note.contains("ended at its limit of 30 cycles, not converged"), "{note}");
+    assert!(note.contains("raise [main] max_cycles"), "{note}");
+    // A run that converges says nothing of the kind.
+    let out = root().join("target/test-out/cycle-limit-converged");
+    let (code, stdout, stderr) =
+        run_logged(&["runs/octagon_N1.toml", "--seeds", "1", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(!stdout.contains("note:"), "{stdout}");
+}
+
+#[test]
+fn the_title_and_the_picture_follow_set() {
+    let out = root().join("target/test-out/set-title");
+    let (code, stdout, stderr) = run_logged(&[
+        "shapes/pentagon.toml",
+        "--set",
+        "sides=6",
+        "--basis",
+        "1",
+        "--seeds",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(stdout.starts_with("regular 6-gon (pentagon) with N = 1, 1 seeds"), "{stdout}");
+    let svg = std::fs::read_to_string(out.join("best.svg")).unwrap();
+    assert!(svg.contains(">regular 6-gon  N = 1") && !svg.contains(">pentagon"), "{svg}");
+    // Setting the file's own value keeps its name.
+    let out = root().join("target/test-out/set-title-same");
+    let (code, stdout, stderr) = run_logged(&[
+        "shapes/pentagon.toml",
+        "--set",
+        "sides=5",
+        "--basis",
+        "1",
+        "--seeds",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(stdout.starts_with("pentagon with N = 1, 1 seeds"), "{stdout}");
+}
+
+#[test]
+fn a_negative_seed_count_is_told_what_a_seed_count_is() {
+    for command in ["run", "sweep"] {
+        let out = densest(&[command, "shapes/pentagon.toml", "--seeds", "-1"]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(!stderr.contains("-- -1"), "{stderr}");
+        assert!(stderr.contains("'--seeds <SEEDS>'") && stderr.contains("at least 1"), "{stderr}");
+    }
+}
+
 #[test]
 fn ctrl_c_stops_and_still_writes_the_best_packing() {
     let dir = root().join("target/test-out/interrupt");

@@ -36,7 +36,8 @@ pub fn phases(sizes: &[usize]) -> Vec<Vec<usize>> {
 
 /// Runs every seed at every size of the plan (from `start` if given, which
 /// fixes one size), phase by phase; a stop request ends the search after
-/// the phase it interrupts. Results are ordered by size, then seed.
+/// the phase it interrupts. Each finished size is logged on `bar` (a line
+/// on a stderr that is not a terminal). Results are ordered by size, then seed.
 pub fn search(plan: &RunPlan, start: Option<&Packing>, reference: Option<f64>, bar: &Bar) -> Vec<SeedResult> {
     let mut results: Vec<SeedResult> = Vec::new();
     for phase in phases(&plan.sizes) {
@@ -52,10 +53,33 @@ pub fn search(plan: &RunPlan, start: Option<&Packing>, reference: Option<f64>, b
                 (1..=plan.seeds).map(move |seed| AscTask { seed, basis: n, starts: starts.clone() })
             })
             .collect();
-        results.extend(run_asc_tasks(plan, start, tasks, reference, bar));
+        let finished = run_asc_tasks(plan, start, tasks, reference, bar);
+        if !seeds::stop_requested() {
+            let done = results.iter().map(|r| r.basis).collect::<std::collections::BTreeSet<_>>().len();
+            log_sizes(bar, &finished, done, plan.sizes.len());
+        }
+        results.extend(finished);
     }
     results.sort_by_key(|r| (r.basis, r.seed));
     results
+}
+
+/// Logs one line per size of a finished phase's `results`: its best
+/// density and seed, and its seeds' CPU time; `done` sizes of `total`
+/// were finished before.
+fn log_sizes(bar: &Bar, results: &[SeedResult], done: usize, total: usize) {
+    for (k, best) in best_per_size(results).into_iter().enumerate() {
+        let at_n = results.iter().filter(|r| r.basis == best.basis);
+        let cpu: f64 = at_n.clone().map(|r| r.elapsed.as_secs_f64()).sum();
+        bar.log(&format!(
+            "N = {} done ({} of {total} sizes): best φ = {:.12} (seed {} of {}), {cpu:.1} s CPU",
+            best.basis,
+            done + k + 1,
+            best.outcome.phi,
+            best.seed,
+            at_n.count(),
+        ));
+    }
 }
 
 /// The best result at each size (over its seeds, lowest seed on ties),
@@ -99,7 +123,7 @@ pub struct SizeBest<'a> {
     pub best: &'a SeedResult,
     /// Structure of its packing.
     pub structure: Structure,
-    /// Seconds all seeds at this size ran on a core.
+    /// CPU seconds of all seeds at this size (each seed's thread CPU time).
     pub seconds: f64,
 }
 

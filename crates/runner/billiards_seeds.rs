@@ -68,6 +68,7 @@ pub fn seed_results(plan: &Plan, verbose: bool, bar: &Bar) -> Result<Vec<SeedRes
         let elapsed_s = t.elapsed().as_secs_f64();
         let (effective_rate, heating) = rep.meter.summary();
         let packing = found.best;
+        bar.log(&format!("seed {seed} done: φ = {:.12}, {elapsed_s:.1} s wall", packing.phi));
         let grains = grain_stats(&packing.grains());
         Ok(SeedResult {
             seed,

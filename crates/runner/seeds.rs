@@ -9,12 +9,14 @@
 //! were cut. Other work runs whole items on rayon's threads.
 
 use crate::input::run_file::RunPlan;
-use densest_asc::{Control, Observer, Outcome, Packing, Progress, SeedSearch};
+use cpu_time::ThreadTime;
+use densest_asc::{Control, Observer, Outcome, Packing, Phase, Progress, Schedule, SeedSearch, Stage};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::collections::BTreeSet;
+use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock};
@@ -54,6 +56,8 @@ pub fn stopped_exit_code() -> ExitCode {
 }
 
 /// A progress bar over work items, hidden until the work passes a second.
+/// On a stderr that is not a terminal (a log file, a pipe, a batch
+/// system's output) no bar is drawn; [`Bar::log`] writes lines there instead.
 pub struct Bar {
     bar: ProgressBar,
     started: Instant,
@@ -88,6 +92,16 @@ impl Bar {
         self.bar.inc(1);
     }
 
+    /// Writes `line` to stderr when stderr is not a terminal, so that a log
+    /// shows the progress that a terminal's bar shows. A line that cannot
+    /// be written is dropped: progress is not a result.
+    pub fn log(&self, line: &str) {
+        let stderr = std::io::stderr();
+        if !stderr.is_terminal() {
+            let _ = writeln!(stderr.lock(), "densest: {line}");
+        }
+    }
+
     /// Removes the bar.
     pub fn finish(&self) {
         self.bar.finish_and_clear();
@@ -119,11 +133,31 @@ pub struct SeedResult {
     pub basis: usize,
     /// The search outcome.
     pub outcome: Outcome,
-    /// Time this seed ran on a core.
+    /// CPU time this seed's thread spent on it (not wall time: a loaded
+    /// machine that shares the cores does not count).
     pub elapsed: Duration,
     /// Seconds on a core until the best density came within each of
     /// [`TIMED_GAPS`] of the reference (`None`: never, or no reference).
     pub time_to_gap: [Option<f64>; 2],
+    /// The last stage that ended at its cycle limit while its best density
+    /// was still rising faster than the stage's convergence test allows.
+    pub unconverged: Option<CycleLimit>,
+}
+
+/// A stage stopped by its `max_cycles` before it converged.
+#[derive(Clone, Copy, Debug)]
+pub struct CycleLimit {
+    /// The stage: main or fine-tuning.
+    pub phase: Phase,
+    /// Its cycle limit.
+    pub max_cycles: usize,
+    /// Relative rise of the best density over the stage's last
+    /// `window` cycles.
+    pub rise: f64,
+    /// The stage's convergence window (cycles) and tolerance (relative rise).
+    pub window: usize,
+    /// See `window`.
+    pub tolerance: f64,
 }
 
 /// The gaps below the reference density whose first crossing is timed.
@@ -144,17 +178,63 @@ struct SeedObserver<'a> {
     reference: Option<f64>,
     /// Seconds on a core until the best density came within each gap.
     reached: [Option<f64>; 2],
-    /// Time on a core before the current slice, and the slice's start.
+    /// CPU time before the current slice, and the CPU clock of the
+    /// slice's thread at its start.
     on_core: Duration,
-    slice_started: Instant,
+    slice_started: Duration,
     /// Trial movements so far.
     trial_moves: u64,
+    /// The schedule, for the stages' cycle limits and convergence tests.
+    schedule: &'a Schedule,
+    /// The best density when the current stage had `window` cycles left.
+    window_start: Option<f64>,
+    /// See [`SeedResult::unconverged`].
+    unconverged: Option<CycleLimit>,
 }
 
 impl SeedObserver<'_> {
-    /// Time on a core so far.
+    /// CPU time so far (called on the slice's thread).
     fn on_core(&self) -> Duration {
-        self.on_core + self.slice_started.elapsed()
+        self.on_core + thread_cpu().saturating_sub(self.slice_started)
+    }
+
+    /// Starts a slice on this thread: its CPU clock is read here.
+    fn begin_slice(&mut self) {
+        self.slice_started = thread_cpu();
+    }
+
+    /// Ends the slice begun on this thread, adding its CPU time.
+    fn end_slice(&mut self) {
+        self.on_core += thread_cpu().saturating_sub(self.slice_started);
+    }
+
+    /// Watches the main and fine-tuning stages for an end at their cycle
+    /// limit before their convergence test passed.
+    fn watch_cycle_limit(&mut self, p: &Progress<'_>) {
+        let stage: Option<&Stage> = match p.phase {
+            Phase::Main => Some(&self.schedule.main),
+            Phase::FineTune => self.schedule.fine_tune.as_ref().map(|f| &f.stage),
+            Phase::Quench | Phase::Polish => None,
+        };
+        let Some(stage) = stage else { return };
+        let window = stage.convergence_window.min(p.max_cycles);
+        if p.cycle == (p.max_cycles - window).max(1) {
+            self.window_start = Some(p.best_phi);
+        }
+        if p.cycle == p.max_cycles
+            && let Some(then) = self.window_start.take()
+        {
+            let rise = (p.best_phi - then) / p.best_phi;
+            if rise > stage.convergence_tol {
+                self.unconverged = Some(CycleLimit {
+                    phase: p.phase,
+                    max_cycles: p.max_cycles,
+                    rise,
+                    window,
+                    tolerance: stage.convergence_tol,
+                });
+            }
+        }
     }
 }
 
@@ -164,6 +244,7 @@ impl Observer for SeedObserver<'_> {
             return Control::Stop;
         }
         self.trial_moves = p.trial_moves;
+        self.watch_cycle_limit(p);
         if let Some(r) = self.reference {
             let on_core = self.on_core().as_secs_f64();
             for (slot, gap) in self.reached.iter_mut().zip(TIMED_GAPS) {
@@ -182,6 +263,11 @@ impl Observer for SeedObserver<'_> {
         }
         Control::Continue
     }
+}
+
+/// The CPU time of the calling thread so far.
+fn thread_cpu() -> Duration {
+    ThreadTime::now().as_duration()
 }
 
 /// One ASC search to run: a seed at a basis size, with packings of that
@@ -246,7 +332,6 @@ pub fn run_asc_tasks(
     bar: &Bar,
 ) -> Vec<SeedResult> {
     let shared = Mutex::new((0.0, 0));
-    let started = Instant::now();
     let labels: Vec<(u64, usize)> = tasks.iter().map(|t| (t.seed, t.basis)).collect();
     let tasks: Vec<Mutex<SeedTask<'_>>> = tasks
         .into_iter()
@@ -258,8 +343,11 @@ pub fn run_asc_tasks(
                 reference,
                 reached: [None; 2],
                 on_core: Duration::ZERO,
-                slice_started: started,
+                slice_started: Duration::ZERO,
                 trial_moves: 0,
+                schedule: &plan.schedule,
+                window_start: None,
+                unconverged: None,
             };
             let rng = ChaCha8Rng::seed_from_u64(task.seed);
             Mutex::new(SeedTask { search: seed_search(plan, start, task), rng, observer })
@@ -277,11 +365,15 @@ pub fn run_asc_tasks(
             let mut guard = tasks[index].lock().expect("seed");
             let task = &mut *guard;
             let t0 = Instant::now();
-            task.observer.slice_started = t0;
+            task.observer.begin_slice();
             let outcome = task.search.advance(&mut task.rng, &mut task.observer, || t0.elapsed() < SLICE);
-            task.observer.on_core += t0.elapsed();
-            let (elapsed, time_to_gap, moves) =
-                (task.observer.on_core, task.observer.reached, task.observer.trial_moves);
+            task.observer.end_slice();
+            let (elapsed, time_to_gap, moves, unconverged) = (
+                task.observer.on_core,
+                task.observer.reached,
+                task.observer.trial_moves,
+                task.observer.unconverged,
+            );
             drop(guard);
             match outcome {
                 Some(outcome) => {
@@ -293,6 +385,7 @@ pub fn run_asc_tasks(
                         outcome,
                         elapsed,
                         time_to_gap,
+                        unconverged,
                     });
                 }
                 None => {

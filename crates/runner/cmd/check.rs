@@ -197,7 +197,7 @@ pub fn run(args: CheckArgs) -> Result<ExitCode> {
     seeds::install_stop_handler();
     println!(
         "{:<30} {:>15} {:>15} {:>11} {:>9} {:>7}  result",
-        "case", "found phi", "tabulated phi", "difference", "tolerance", "seconds"
+        "case", "found phi", "tabulated phi", "difference", "tolerance", "wall s"
     );
     let mut misses = 0;
     for case in selected {

@@ -15,11 +15,12 @@ use crate::gsd_export::{self, Trajectory, TrajectoryFrame};
 use crate::input::packing_file::PackingJson;
 use crate::input::run_file::{RunPlan, load_start, plan, settings_json, start_particles};
 use crate::output::{self, write_packing};
-use crate::reference;
+use crate::reference::{self, Entry};
 use crate::seeds::{self, AscTask, Bar, SeedResult};
 use anyhow::{Result, bail};
 use clap::Args;
 use densest_asc::{Control, Neighbourhood, Observer, Packing, Phase, Progress, Structure, supercell_starts};
+use densest_shapes::CONTACT_TOLERANCE;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -31,10 +32,10 @@ pub struct RunArgs {
     file: PathBuf,
     /// Particles per cell: one size, a list `1,2,4` or a range `1-8`; every
     /// divisor of them is searched too (overrides the file).
-    #[arg(long, value_name = "SIZES")]
+    #[arg(long, value_name = "SIZES", allow_negative_numbers = true)]
     basis: Option<String>,
     /// Number of seeds; seeds 1..=S run in parallel (overrides the file).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = seed_count)]
     seeds: Option<u64>,
     /// Override a shape parameter, e.g. `--set k=0.3`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -56,7 +57,7 @@ pub struct RunArgs {
     /// With --gsd: write the compression of the best packing's seed as a
     /// trajectory, a frame every CYCLES cycles and the best packing last
     /// (the seed's search is run again, on one thread, after the search).
-    #[arg(long, value_name = "CYCLES", requires = "gsd", value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, value_name = "CYCLES", requires = "gsd", allow_negative_numbers = true, value_parser = clap::value_parser!(u64).range(1..))]
     trajectory: Option<u64>,
     /// Skip the fine-tuning stage.
     #[arg(long)]
@@ -64,6 +65,17 @@ pub struct RunArgs {
     /// Skip the polishing stage (sequential linear programming).
     #[arg(long)]
     no_polish: bool,
+}
+
+/// Parses a seed count (`--seeds`): a whole number, at least 1. Negative
+/// numbers reach it as values, so that `--seeds -1` is told what a seed
+/// count is rather than to write `-- -1`.
+pub fn seed_count(text: &str) -> std::result::Result<u64, String> {
+    match text.parse::<i128>() {
+        Ok(n) if n >= 1 => u64::try_from(n).map_err(|_| format!("{n} is too large (at most {})", u64::MAX)),
+        Ok(n) => Err(format!("{n} seeds: the seed count must be at least 1")),
+        Err(_) => Err(format!("{text:?} is not a whole number of seeds (at least 1)")),
+    }
 }
 
 /// Runs `densest run`.
@@ -181,10 +193,11 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
             best.outcome.phi,
             describe(&overall.structure)
         );
-        if let Some((e, v)) = reference.as_ref().and_then(|e| e.value().map(|v| (e, v))) {
-            print!("   reference {} = {:.12} (found − reference = {:+.3e})", e.id, v, best.outcome.phi - v);
-        }
         println!();
+        if let Some(e) = &reference {
+            print_reference(e, best.outcome.phi);
+        }
+        print_cycle_limits(&sizes);
         if json.interrupted {
             println!("interrupted: the packing written is the best found before the stop");
         }
@@ -278,6 +291,44 @@ impl Observer for Recorder<'_> {
     }
 }
 
+/// Slack above a reference optimum that contacts accepted at the touching
+/// tolerance explain: each contact may interpenetrate by up to
+/// [`CONTACT_TOLERANCE`] of the circumradius, which lets the cell shrink
+/// by about as much relative to its size, so φ rises by a few times that.
+const TOUCHING_SLACK: f64 = 10.0 * CONTACT_TOLERANCE;
+
+/// The reference line: its value, where it is published and how the best
+/// density compares, with the reason when it lies just above an optimum.
+fn print_reference(e: &Entry, found: f64) {
+    let Some(v) = e.value() else { return };
+    let source = e.source.as_deref().unwrap_or("no source given");
+    println!("reference: phi = {v:.12}, {source} (seed tables: {})", e.id);
+    let diff = found - v;
+    print!("found − reference = {diff:+.3e}");
+    if diff > 0.0 && diff <= TOUCHING_SLACK {
+        print!(
+            " (above it by less than the touching tolerance allows: particles count as touching when they \
+             interpenetrate by less than {CONTACT_TOLERANCE:e} of their circumradius)"
+        );
+    }
+    println!();
+}
+
+/// A note for every size whose best seed had a stage end at its cycle
+/// limit before it converged: a larger limit may find a denser packing.
+fn print_cycle_limits(rows: &[SizeBest<'_>]) {
+    for row in rows {
+        let Some(limit) = row.best.unconverged else { continue };
+        let stage = if limit.phase == Phase::FineTune { "fine_tune" } else { "main" };
+        println!(
+            "note: N = {}, seed {}: the {stage} stage ended at its limit of {} cycles, not converged \
+             (best φ rose by {:.1e} over its last {} cycles; converged is ≤ {:.0e}): raise [{stage}] \
+             max_cycles in the run file for a denser packing",
+            row.best.basis, row.best.seed, limit.max_cycles, limit.rise, limit.window, limit.tolerance
+        );
+    }
+}
+
 /// A structure in a few words: primitive basis, plane group, certificate.
 fn describe(s: &Structure) -> String {
     format!(
@@ -298,16 +349,18 @@ fn print_table(
     rows: &[SizeBest<'_>],
 ) {
     let list = sizes.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(", ");
-    println!("{name}: {label} with N = {list}, {seeds} seeds");
+    // The label follows --set; the run's name (its file) names the output.
+    let title = if label == name { label.to_string() } else { format!("{label} ({name})") };
+    println!("{title} with N = {list}, {seeds} seeds");
     if let [n] = sizes {
         println!(
-            "{:>6}  {:>14}  {:>9}  {:>12}  {:>11}  {:>11}",
-            "seed", "phi", "seconds", "trial moves", "s to δ<1e-4", "s to δ<1e-6"
+            "{:>6}  {:>14}  {:>9}  {:>12}  {:>15}  {:>15}",
+            "seed", "phi", "CPU s", "trial moves", "CPU s to δ<1e-4", "CPU s to δ<1e-6"
         );
         let secs = |t: Option<f64>| t.map_or("-".to_string(), |t| format!("{t:.2}"));
         for r in results.iter().filter(|r| r.basis == *n) {
             println!(
-                "{:>6}  {:>14.10}  {:>9.2}  {:>12}  {:>11}  {:>11}",
+                "{:>6}  {:>14.10}  {:>9.2}  {:>12}  {:>15}  {:>15}",
                 r.seed,
                 r.outcome.phi,
                 r.elapsed.as_secs_f64(),
@@ -319,7 +372,7 @@ fn print_table(
     }
     println!(
         "{:>3}  {:>14}  {:>4}  {:>9}  {:>5}  {:>9}  {:>9}",
-        "N", "best phi", "seed", "primitive", "group", "certified", "seconds"
+        "N", "best phi", "seed", "primitive", "group", "certified", "CPU s"
     );
     for row in rows {
         let s = &row.structure;

@@ -65,10 +65,10 @@ pub struct SweepArgs {
     params: Vec<String>,
     /// Basis sizes every point searches: `4`, `1,2,4` or `1-6`, each with
     /// its divisors [default: the file's].
-    #[arg(long, value_name = "SIZES")]
+    #[arg(long, value_name = "SIZES", allow_negative_numbers = true)]
     basis: Option<String>,
     /// Seeds per point [default: the file's].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = super::run::seed_count)]
     seeds: Option<u64>,
     /// Sweep directory [default: out/<name>].
     #[arg(long, conflicts_with = "workspace")]

@@ -341,6 +341,8 @@ pub fn shape_from_file(
     sets: &[(String, f64)],
 ) -> Result<LoadedShape> {
     let name = path.display().to_string();
+    // The file's own name describes its own parameters only.
+    let renamed = sets.iter().any(|(key, value)| file_parameter(&file, key) != Some(*value));
     for (key, value) in sets {
         let span = 0..0;
         match key.as_str() {
@@ -486,15 +488,30 @@ pub fn shape_from_file(
             "{name}: {family_line}: unknown family {other:?} (expected regular_polygon, fat_cross, curved_triangle, moon, spheropolygon or custom)"
         ),
     };
+    // A `--set` that changes a parameter leaves the family's label
+    // ("regular 6-gon"), not the file's name for its own value.
     let shape = match &file.name {
-        Some(n) => shape.with_label(n.clone()),
-        None => shape,
+        Some(n) if !renamed => shape.with_label(n.clone()),
+        _ => shape,
     };
     // The file's reference belongs to its own parameters: a shape whose
     // parameters were set has none (the command looks one up by the new
     // values).
     let reference = if sets.is_empty() { file.reference.clone() } else { None };
     Ok(LoadedShape { shape, family, params, reference, source: file.source.clone() })
+}
+
+/// The value the file itself gives parameter `key`, if any.
+fn file_parameter(file: &ShapeFile, key: &str) -> Option<f64> {
+    let value = |v: &Option<Spanned<f64>>| v.as_ref().map(|s| *s.get_ref());
+    match key {
+        "sides" => file.sides.as_ref().map(|s| *s.get_ref() as f64),
+        "w" => value(&file.w),
+        "k" => value(&file.k),
+        "k_prime" => value(&file.k_prime),
+        "sweep_radius" => value(&file.sweep_radius),
+        _ => None,
+    }
 }
 
 fn custom_shape(file: &ShapeFile, text: &str, name: &str) -> Result<Shape> {
@@ -675,6 +692,19 @@ mod fuzz {
             }
             let _ = parse_shape(&text, Path::new("fuzz.toml"), &[]);
         }
+    }
+
+    /// The file's name labels its own parameters only: a `--set` to
+    /// another value labels the shape by its family and value.
+    #[test]
+    fn the_label_follows_a_set_parameter() {
+        let text = "name = \"pentagon\"\nfamily = \"regular_polygon\"\nsides = 5\n";
+        let label = |sets: &[(String, f64)]| {
+            parse_shape(text, Path::new("p.toml"), sets).unwrap().shape.label().to_string()
+        };
+        assert_eq!(label(&[]), "pentagon");
+        assert_eq!(label(&[("sides".to_string(), 5.0)]), "pentagon");
+        assert_eq!(label(&[("sides".to_string(), 6.0)]), "regular 6-gon");
     }
 }
 

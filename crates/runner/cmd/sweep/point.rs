@@ -98,7 +98,7 @@ pub const RESULT: &str = "result.json";
 pub fn summary(r: &PointResult) -> String {
     let cpu = r.cpu_s.map(|c| format!(", {c:.1} s CPU")).unwrap_or_default();
     let mut s = format!(
-        "φ = {:.12} (N = {}, seed {}; primitive basis {}, {}{}; {:.1} s{cpu})",
+        "φ = {:.12} (N = {}, seed {}; primitive basis {}, {}{}; {:.1} s wall{cpu})",
         r.phi,
         r.basis,
         r.best_seed,
