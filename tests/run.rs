@@ -302,7 +302,19 @@ fn a_negative_seed_count_is_told_what_a_seed_count_is() {
         assert_eq!(out.status.code(), Some(2), "{stderr}");
         assert!(!stderr.contains("-- -1"), "{stderr}");
         assert!(stderr.contains("'--seeds <SEEDS>'") && stderr.contains("at least 1"), "{stderr}");
+        // Too many seeds is the flag's fault, not the file's.
+        let out = densest(&[command, "shapes/pentagon.toml", "--seeds", "20000"]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains("'--seeds <SEEDS>': seeds = 20000: at most 10000"), "{stderr}");
     }
+    let out = densest(&["run", "shapes/pentagon.toml", "--basis", "-1"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--basis: basis \"-1\": \"-1\" is negative; each basis is at least 1 particle"),
+        "{stderr}"
+    );
 }
 
 #[test]

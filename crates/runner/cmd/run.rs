@@ -12,6 +12,7 @@
 
 use crate::basis_sizes::{self, SizeBest, best_overall, size_bests};
 use crate::gsd_export::{self, Trajectory, TrajectoryFrame};
+use crate::input::numbers::MAX_SEEDS;
 use crate::input::packing_file::PackingJson;
 use crate::input::run_file::{RunPlan, load_start, plan, settings_json, start_particles};
 use crate::output::{self, write_packing};
@@ -72,7 +73,8 @@ pub struct RunArgs {
 /// count is rather than to write `-- -1`.
 pub fn seed_count(text: &str) -> std::result::Result<u64, String> {
     match text.parse::<i128>() {
-        Ok(n) if n >= 1 => u64::try_from(n).map_err(|_| format!("{n} is too large (at most {})", u64::MAX)),
+        Ok(n) if n > i128::from(MAX_SEEDS) => Err(format!("seeds = {n}: at most {MAX_SEEDS}")),
+        Ok(n) if n >= 1 => Ok(n as u64),
         Ok(n) => Err(format!("{n} seeds: the seed count must be at least 1")),
         Err(_) => Err(format!("{text:?} is not a whole number of seeds (at least 1)")),
     }

@@ -129,6 +129,10 @@ pub fn parse_sizes(text: &str) -> Result<Vec<usize>> {
     };
     let mut sizes = Vec::new();
     for part in text.split(',') {
+        // (Else "-2" would read as a range from nothing to 2.)
+        if part.trim().starts_with('-') {
+            bail!("basis {text:?}: {:?} is negative; each basis is at least 1 particle", part.trim());
+        }
         match part.split_once('-') {
             Some((a, b)) => {
                 let (a, b) = (count(a)?, count(b)?);
@@ -173,7 +177,8 @@ mod tests {
             ("3-1", "downwards"),
             ("1,x", "not a count"),
             ("1-3,2", "listed twice"),
-            ("-2", "not a count"),
+            ("-2", "\"-2\" is negative; each basis is at least 1 particle"),
+            ("1,-3", "\"-3\" is negative"),
         ] {
             let e = parse_sizes(bad).unwrap_err().to_string();
             assert!(e.contains(why), "{bad}: {e}");
