@@ -318,6 +318,14 @@ fn a_negative_seed_count_is_told_what_a_seed_count_is() {
 }
 
 #[test]
+fn a_case_file_given_to_run_is_named_as_one() {
+    let out = densest(&["run", "tests/check.toml"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("tests/check.toml: this is a case file of `densest check --cases`"), "{stderr}");
+}
+
+#[test]
 fn ctrl_c_stops_and_still_writes_the_best_packing() {
     let dir = root().join("target/test-out/interrupt");
     let _ = std::fs::remove_dir_all(&dir);

@@ -150,6 +150,12 @@ pub fn kind_of(path: &Path, text: &str) -> Result<Kind> {
     if let Some(kind) = named_kind(path, &table)? {
         return Ok(kind);
     }
+    if table.contains_key("case") {
+        bail!(
+            "{}: this is a case file of `densest check --cases`, not a shape, run, sweep or billiards file",
+            path.display()
+        );
+    }
     let billiards_name = path.file_name().is_some_and(|n| n.to_string_lossy().starts_with("billiards_"));
     Ok(if table.contains_key("family") {
         Kind::Shape
@@ -227,6 +233,8 @@ mod tests {
         assert_eq!(kind("a.toml", "shape = \"s.toml\""), Kind::Run);
         assert_eq!(kind("billiards_a.toml", "kind = \"run\"\nshape = \"s.toml\""), Kind::Run);
         assert_eq!(kind("a.toml", "kind = \"billiards\"\nn = 10"), Kind::Billiards);
+        let e = kind_of(Path::new("c.toml"), "[[case]]\nname = \"x\"").unwrap_err().to_string();
+        assert!(e.starts_with("c.toml: this is a case file of `densest check --cases`"), "{e}");
         let e = kind_of(Path::new("a.toml"), "kind = \"lattice\"").unwrap_err().to_string();
         assert!(e.contains("a.toml") && e.contains("must be"), "{e}");
         let e = expect_kind(Path::new("a.toml"), Kind::Sweep, &[Kind::Run, Kind::Shape]).unwrap_err();
