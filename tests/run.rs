@@ -318,11 +318,24 @@ fn a_negative_seed_count_is_told_what_a_seed_count_is() {
 }
 
 #[test]
-fn a_case_file_given_to_run_is_named_as_one() {
+fn a_file_of_another_kind_is_named_as_that_kind() {
     let out = densest(&["run", "tests/check.toml"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("tests/check.toml: this is a case file of `densest check --cases`"), "{stderr}");
+    // A run file where a shape file belongs is named as a run file.
+    for args in [
+        &["shape", "runs/pentagon_N2.toml"][..],
+        &["lattice", "--shape", "runs/pentagon_N2.toml", "--lattice", "square", "--aspect", "1"],
+    ] {
+        let out = densest(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(
+            stderr.contains("runs/pentagon_N2.toml: this is a run file; expected a shape file"),
+            "{stderr}"
+        );
+    }
 }
 
 #[test]

@@ -27,13 +27,23 @@ use std::path::Path;
 pub mod shape_file {
     pub use densest::formats::shape_file::*;
 
+    use crate::input::Kind;
     use anyhow::{Context, Result};
     use std::path::Path;
 
-    /// Reads and builds a shape file, applying `--set` overrides.
+    /// Reads and builds a shape file, applying `--set` overrides. A file
+    /// of another kind (a run file naming its `shape`, a sweep or billiards
+    /// file) is refused as that kind, not by the shape file's keys.
     pub fn load_shape(path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
         let text = crate::input::read_text(path)
             .with_context(|| format!("{}: cannot read the shape file", path.display()))?;
+        if !is_json(&text)
+            && let Ok(table) = toml::from_str::<toml::Table>(&text)
+            && let Ok(kind) = crate::input::kind_of(path, &text)
+            && (kind != Kind::Run || table.contains_key("shape"))
+        {
+            crate::input::expect_kind(path, kind, &[Kind::Shape])?;
+        }
         parse_shape(&text, path, sets)
     }
 
