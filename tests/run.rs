@@ -251,12 +251,22 @@ fn a_run_stopped_by_its_cycle_limit_before_converging_says_so() {
     let note = stdout.lines().find(|l| l.starts_with("note: N = 1, seed 1: the main stage")).expect(&stdout);
     assert!(note.contains("ended at its limit of 30 cycles, not converged"), "{note}");
     assert!(note.contains("raise [main] max_cycles"), "{note}");
+    let v = run_json(&args);
+    let limit = &v["runs"][0]["unconverged"];
+    assert_eq!(
+        (&limit["stage"], &limit["max_cycles"]),
+        (&serde_json::json!("main"), &serde_json::json!(30)),
+        "{v}"
+    );
+    assert!(limit["rise"].as_f64().unwrap() > limit["tolerance"].as_f64().unwrap(), "{limit}");
     // A run that converges says nothing of the kind.
     let out = root().join("target/test-out/cycle-limit-converged");
     let (code, stdout, stderr) =
         run_logged(&["runs/octagon_N1.toml", "--seeds", "1", "--out", out.to_str().unwrap()]);
     assert_eq!(code, Some(0), "{stderr}");
     assert!(!stdout.contains("note:"), "{stdout}");
+    let v = run_json(&["runs/octagon_N1.toml", "--seeds", "1", "--out", out.to_str().unwrap()]);
+    assert!(v["runs"][0]["unconverged"].is_null(), "{v}");
 }
 
 #[test]

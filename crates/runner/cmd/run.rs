@@ -163,6 +163,10 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
                     "seed": r.seed, "basis": r.basis, "phi": r.outcome.phi, "elapsed_s": r.elapsed.as_secs_f64(),
                     "trial_moves": r.outcome.trial_moves, "cycles": r.outcome.cycles,
                     "seconds_to_gap_1e-4": r.time_to_gap[0], "seconds_to_gap_1e-6": r.time_to_gap[1],
+                    "unconverged": r.unconverged.map(|l| serde_json::json!({
+                        "stage": stage_name(l.phase), "max_cycles": l.max_cycles, "rise": l.rise,
+                        "window": l.window, "tolerance": l.tolerance,
+                    })),
                 })
             })
             .collect();
@@ -321,7 +325,7 @@ fn print_reference(e: &Entry, found: f64) {
 fn print_cycle_limits(rows: &[SizeBest<'_>]) {
     for row in rows {
         let Some(limit) = row.best.unconverged else { continue };
-        let stage = if limit.phase == Phase::FineTune { "fine_tune" } else { "main" };
+        let stage = stage_name(limit.phase);
         println!(
             "note: N = {}, seed {}: the {stage} stage ended at its limit of {} cycles, not converged \
              (best φ rose by {:.1e} over its last {} cycles; converged is ≤ {:.0e}): raise [{stage}] \
@@ -329,6 +333,11 @@ fn print_cycle_limits(rows: &[SizeBest<'_>]) {
             row.best.basis, row.best.seed, limit.max_cycles, limit.rise, limit.window, limit.tolerance
         );
     }
+}
+
+/// A stage's table name in a run file (`[main]`, `[fine_tune]`).
+fn stage_name(phase: Phase) -> &'static str {
+    if phase == Phase::FineTune { "fine_tune" } else { "main" }
 }
 
 /// A structure in a few words: primitive basis, plane group, certificate.
