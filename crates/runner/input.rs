@@ -27,13 +27,23 @@ use std::path::Path;
 pub mod shape_file {
     pub use densest::formats::shape_file::*;
 
+    use crate::input::Kind;
     use anyhow::{Context, Result};
     use std::path::Path;
 
-    /// Reads and builds a shape file, applying `--set` overrides.
+    /// Reads and builds a shape file, applying `--set` overrides. A file
+    /// of another kind (a run file naming its `shape`, a sweep or billiards
+    /// file) is refused as that kind, not by the shape file's keys.
     pub fn load_shape(path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
         let text = crate::input::read_text(path)
             .with_context(|| format!("{}: cannot read the shape file", path.display()))?;
+        if !is_json(&text)
+            && let Ok(table) = toml::from_str::<toml::Table>(&text)
+            && let Ok(kind) = crate::input::kind_of(path, &text)
+            && (kind != Kind::Run || table.contains_key("shape"))
+        {
+            crate::input::expect_kind(path, kind, &[Kind::Shape])?;
+        }
         parse_shape(&text, path, sets)
     }
 
@@ -150,6 +160,12 @@ pub fn kind_of(path: &Path, text: &str) -> Result<Kind> {
     if let Some(kind) = named_kind(path, &table)? {
         return Ok(kind);
     }
+    if table.contains_key("case") {
+        bail!(
+            "{}: this is a case file of `densest check --cases`, not a shape, run, sweep or billiards file",
+            path.display()
+        );
+    }
     let billiards_name = path.file_name().is_some_and(|n| n.to_string_lossy().starts_with("billiards_"));
     Ok(if table.contains_key("family") {
         Kind::Shape
@@ -227,6 +243,8 @@ mod tests {
         assert_eq!(kind("a.toml", "shape = \"s.toml\""), Kind::Run);
         assert_eq!(kind("billiards_a.toml", "kind = \"run\"\nshape = \"s.toml\""), Kind::Run);
         assert_eq!(kind("a.toml", "kind = \"billiards\"\nn = 10"), Kind::Billiards);
+        let e = kind_of(Path::new("c.toml"), "[[case]]\nname = \"x\"").unwrap_err().to_string();
+        assert!(e.starts_with("c.toml: this is a case file of `densest check --cases`"), "{e}");
         let e = kind_of(Path::new("a.toml"), "kind = \"lattice\"").unwrap_err().to_string();
         assert!(e.contains("a.toml") && e.contains("must be"), "{e}");
         let e = expect_kind(Path::new("a.toml"), Kind::Sweep, &[Kind::Run, Kind::Shape]).unwrap_err();
