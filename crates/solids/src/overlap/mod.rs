@@ -1,0 +1,175 @@
+//! Whether two solids overlap, and their signed separation.
+//!
+//! One definition: the signed separation δ = max over unit n of
+//! n·d − h_A(n) − h_B(−n) (the distance, or minus the penetration depth),
+//! and two solids **overlap** when δ < −τR, τ = [`CONTACT_TOLERANCE`], R the
+//! larger circumradius. Every path decides by a certificate:
+//!
+//! 1. circumspheres apart → apart; inspheres overlapping by more than τR →
+//!    overlap;
+//! 2. spheres and spherocylinders: the distance between centres or axis
+//!    segments, in closed form;
+//! 3. polyhedra: GJK on vertex supports, ended by a certificate (an axis
+//!    with s(n) ≥ −τR, or a tetrahedron of the Minkowski difference holding
+//!    a ball of radius τR); undecided, the separating-axis test over face
+//!    normals and edge × edge axes, which gives δ exactly when it is ≤ 0;
+//! 4. ellipsoids: the Perram–Wertheim contact function;
+//! 5. every other pair (superballs, mixed): GJK as in 3, undecided, an
+//!    ascent of s(n) for an apart certificate, else overlap.
+//!
+//! **Tangency band.** Every separation value is a lower bound of δ up to
+//! rounding (a few hundred ulps of the size), and *apart* is said only on
+//! one that is ≥ −τR: so a pair with δ < −τR − 1e-13·R is never called
+//! apart. The other way the test is conservative: it may call overlapping a
+//! pair with −τR ≤ δ < β. For spheres, spherocylinders and ellipsoids
+//! β ≤ 0; for polyhedra β is rounding (≈ 1e-13 R) except for edge pairs
+//! within about 1e-8 rad of parallel; for the other curved pairs β is what
+//! the ascent leaves, below 1·τR on the oracle's near-tangent poses. The
+//! band stated and tested is −τR ≤ δ < τR: outside it the answer is exact.
+
+mod ascent;
+mod ellipsoids;
+mod gjk;
+mod round;
+mod sat;
+mod simplex;
+mod support;
+
+pub use densest_shapes::CONTACT_TOLERANCE;
+
+use gjk::Verdict;
+use support::Placed;
+
+use crate::{Pose, Solid, Vec3};
+
+/// The signed separation of two solids and its direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Separation {
+    /// The distance between the solids, or minus their penetration depth.
+    pub distance: f64,
+    /// The unit direction, in A's frame from A towards B, along which the
+    /// distance is attained: moving B by −distance along it makes them touch.
+    pub normal: Vec3,
+}
+
+/// Whether `a` and `b` (placed in `a`'s frame by `b_in_a`) overlap by more
+/// than [`CONTACT_TOLERANCE`] times the larger circumradius.
+///
+/// # Example
+/// ```
+/// use densest_solids::{Platonic, Pose, Solid, Vec3, overlaps};
+/// let cube = Solid::Polyhedron(Platonic::Cube.polyhedron());
+/// let edge = 2.0 / 3f64.sqrt();
+/// let touching = Pose::translation(edge, 0.0, 0.0);
+/// assert!(!overlaps(&cube, &cube, &touching));
+/// assert!(overlaps(&cube, &cube, &Pose::translation(0.99 * edge, 0.0, 0.0)));
+/// ```
+pub fn overlaps(a: &Solid, b: &Solid, b_in_a: &Pose) -> bool {
+    let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
+    overlaps_within(a, b, b_in_a, tol)
+}
+
+/// Whether the signed separation is below −`tol` (an absolute length).
+pub fn overlaps_within(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64) -> bool {
+    let d = b_in_a.translation.vector;
+    let reach = a.circumradius() + b.circumradius();
+    let distance_squared = d.norm_squared();
+    if distance_squared >= reach * reach {
+        return false;
+    }
+    let core = a.inradius() + b.inradius() - tol;
+    if core > 0.0 && distance_squared < core * core * (1.0 - 1e-12) {
+        return true;
+    }
+    match (a, b) {
+        (Solid::Sphere(_) | Solid::Spherocylinder(_), Solid::Sphere(_) | Solid::Spherocylinder(_)) => {
+            round_separation(a, b, b_in_a).distance < -tol
+        }
+        (Solid::Ellipsoid(ea), Solid::Ellipsoid(eb)) => {
+            let rotation = b_in_a.rotation.to_rotation_matrix().into_inner();
+            let needed = (1.0 - tol / reach).powi(2);
+            ellipsoids::contact_function(ea, eb, &rotation, &d, needed) < needed
+        }
+        (Solid::Polyhedron(pa), Solid::Polyhedron(pb)) => {
+            let pair = Placed::new(a, b, b_in_a);
+            match gjk::decide(&pair, tol) {
+                Verdict::Apart(_) => false,
+                Verdict::Overlap => true,
+                Verdict::Undecided(_) => sat::max_separation(pa, pb, &pair.rotation, &d, -tol).0 < -tol,
+            }
+        }
+        (
+            Solid::Polyhedron(_)
+            | Solid::Sphere(_)
+            | Solid::Spherocylinder(_)
+            | Solid::Ellipsoid(_)
+            | Solid::Superball(_),
+            _,
+        ) => {
+            let pair = Placed::new(a, b, b_in_a);
+            match gjk::decide(&pair, tol) {
+                Verdict::Apart(_) => false,
+                Verdict::Overlap => true,
+                Verdict::Undecided(n) => {
+                    let enough = -tol + pair.rounding();
+                    ascent::ascend(&pair, n, enough).0 < enough
+                }
+            }
+        }
+    }
+}
+
+/// The signed separation δ of `a` and `b` (placed in `a`'s frame by
+/// `b_in_a`) and its direction, for the polish.
+///
+/// Exact (to rounding) for spheres and spherocylinders, for polyhedra
+/// (the separating-axis test when they meet, GJK's distance when not), and
+/// for every pair that does not meet; for curved bodies that meet, the
+/// ascent's local maximum of s(n) from the centre line, which is −(the
+/// penetration depth) near contact.
+pub fn separation(a: &Solid, b: &Solid, b_in_a: &Pose) -> Separation {
+    if let (Solid::Sphere(_) | Solid::Spherocylinder(_), Solid::Sphere(_) | Solid::Spherocylinder(_)) = (a, b)
+    {
+        return round_separation(a, b, b_in_a);
+    }
+    let pair = Placed::new(a, b, b_in_a);
+    if let Some((distance, normal)) = gjk::distance(&pair, 1e-14) {
+        return Separation { distance, normal };
+    }
+    let (distance, normal) = match (a, b) {
+        (Solid::Polyhedron(pa), Solid::Polyhedron(pb)) => {
+            sat::max_separation(pa, pb, &pair.rotation, &pair.offset, f64::INFINITY)
+        }
+        _ => {
+            let d = pair.offset;
+            let start = if d.norm_squared() > 0.0 { d.normalize() } else { Vec3::z() };
+            ascent::ascend(&pair, start, f64::INFINITY)
+        }
+    };
+    Separation { distance, normal }
+}
+
+/// Spheres and spherocylinders: the distance between their centres or axis
+/// segments minus the radii.
+fn round_separation(a: &Solid, b: &Solid, b_in_a: &Pose) -> Separation {
+    let rotation = b_in_a.rotation.to_rotation_matrix().into_inner();
+    let d = b_in_a.translation.vector;
+    let (pa, ra, ua, ha) = round_axis(a, &nalgebra::Matrix3::identity(), &Vec3::zeros());
+    let (pb, rb, ub, hb) = round_axis(b, &rotation, &d);
+    let (qa, qb) = round::nearest_on_segments(pa, ua, ha, pb, ub, hb);
+    let (distance, normal) = round::balls(qa, ra, qb, rb);
+    Separation { distance, normal }
+}
+
+/// A sphere or spherocylinder as an axis segment (centre, unit direction,
+/// half length) and a radius.
+fn round_axis(s: &Solid, rotation: &nalgebra::Matrix3<f64>, offset: &Vec3) -> (Vec3, f64, Vec3, f64) {
+    match s {
+        Solid::Sphere(ball) => (*offset, ball.radius, Vec3::z(), 0.0),
+        Solid::Spherocylinder(capsule) => {
+            let (centre, direction, half) = round::axis(capsule, rotation, offset);
+            (centre, capsule.radius, direction, half)
+        }
+        _ => unreachable!("round_axis is called on spheres and spherocylinders only"),
+    }
+}

@@ -1,0 +1,54 @@
+//! The Minkowski difference of two placed solids, through support points.
+//!
+//! With B placed in A's frame by x ↦ R x + d, the difference D = B − A holds
+//! the origin exactly when the solids meet, and the signed separation along
+//! a unit n (from A towards B) is s(n) = n·d − h_A(n) − h_B(−Rᵀn) = n·w,
+//! w the point of D farthest along −n.
+
+use nalgebra::Matrix3;
+
+use crate::{Pose, Solid, Vec3};
+
+/// Two solids, the second placed in the first's frame.
+pub(crate) struct Placed<'a> {
+    pub a: &'a Solid,
+    pub b: &'a Solid,
+    pub rotation: Matrix3<f64>,
+    pub offset: Vec3,
+}
+
+impl<'a> Placed<'a> {
+    /// `b` placed in `a`'s frame by `b_in_a`.
+    pub fn new(a: &'a Solid, b: &'a Solid, b_in_a: &Pose) -> Self {
+        Placed {
+            a,
+            b,
+            rotation: b_in_a.rotation.to_rotation_matrix().into_inner(),
+            offset: b_in_a.translation.vector,
+        }
+    }
+
+    /// The point of D = B − A farthest along `u`.
+    #[inline]
+    pub fn support(&self, u: &Vec3) -> Vec3 {
+        let in_b = self.rotation.tr_mul(u);
+        self.offset + self.rotation * self.b.support_point(&in_b) - self.a.support_point(&(-u))
+    }
+
+    /// The separation s(n) along a unit `n` and the point of D that gives it.
+    #[inline]
+    pub fn separation_along(&self, n: &Vec3) -> (f64, Vec3) {
+        let w = self.support(&(-n));
+        (n.dot(&w), w)
+    }
+
+    /// A bound on the rounding error of any s(n): a few hundred ulps of the
+    /// largest coordinate involved.
+    pub fn rounding(&self) -> f64 {
+        ROUNDING * (self.offset.norm() + self.a.circumradius() + self.b.circumradius())
+    }
+}
+
+/// Relative rounding bound of one separation value (each is a handful of
+/// dot products and one rotation, each within a few ulps).
+pub(crate) const ROUNDING: f64 = 256.0 * f64::EPSILON;

@@ -1,0 +1,152 @@
+//! Convex polyhedra: built from vertices (the hull computed and validated),
+//! with the quantities the overlap test needs precomputed.
+
+pub mod families;
+pub(crate) mod hull;
+mod properties;
+
+pub use hull::HULL_TOLERANCE;
+
+use crate::Vec3;
+use crate::error::SolidError;
+
+/// A convex polyhedron with its volume centroid at the origin.
+///
+/// Faces are the hull's planar polygons (coplanar triangles merged), each a
+/// list of vertex indices counter-clockwise seen from outside. The face
+/// normals and offsets, the edges and the edge directions (deduplicated up
+/// to sign) are precomputed so that the overlap test never allocates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polyhedron {
+    vertices: Vec<Vec3>,
+    faces: Vec<Vec<usize>>,
+    normals: Vec<Vec3>,
+    offsets: Vec<f64>,
+    edges: Vec<[usize; 2]>,
+    directions: Vec<Vec3>,
+    volume: f64,
+    surface_area: f64,
+    circumradius: f64,
+    inradius: f64,
+    centrally_symmetric: bool,
+}
+
+impl Polyhedron {
+    /// The convex polyhedron with these vertices, translated so that its
+    /// volume centroid is at the origin (the scale is kept).
+    ///
+    /// Refused: fewer than four points, a non-finite coordinate, two points
+    /// within [`HULL_TOLERANCE`] times the size of each other, all points in
+    /// one plane, or a point that is not a corner of the hull.
+    ///
+    /// # Example
+    /// ```
+    /// use densest_solids::Polyhedron;
+    /// let cube: Vec<[f64; 3]> = (0..8)
+    ///     .map(|i| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64])
+    ///     .collect();
+    /// let p = Polyhedron::from_vertices(&cube).unwrap();
+    /// assert_eq!(p.faces().len(), 6);
+    /// assert!((p.volume() - 1.0).abs() < 1e-15);
+    /// ```
+    pub fn from_vertices(vertices: &[[f64; 3]]) -> Result<Self, SolidError> {
+        let points: Vec<Vec3> = vertices.iter().map(|v| Vec3::from(*v)).collect();
+        Self::from_points(points)
+    }
+
+    /// [`Polyhedron::from_vertices`] for vectors.
+    pub(crate) fn from_points(points: Vec<Vec3>) -> Result<Self, SolidError> {
+        let faces = hull::convex_hull(&points)?;
+        Ok(properties::build(points, faces))
+    }
+
+    /// The same polyhedron scaled to unit circumradius.
+    pub(crate) fn unit_circumradius(points: Vec<Vec3>) -> Result<Self, SolidError> {
+        let polyhedron = Self::from_points(points)?;
+        let scale = 1.0 / polyhedron.circumradius;
+        Self::from_points(polyhedron.vertices.iter().map(|v| v * scale).collect())
+    }
+
+    /// The vertices, centroid at the origin.
+    pub fn vertices(&self) -> &[Vec3] {
+        &self.vertices
+    }
+
+    /// The faces: vertex indices, counter-clockwise seen from outside.
+    pub fn faces(&self) -> &[Vec<usize>] {
+        &self.faces
+    }
+
+    /// The outward unit normal of each face.
+    pub fn face_normals(&self) -> &[Vec3] {
+        &self.normals
+    }
+
+    /// The distance of each face's plane from the centroid.
+    pub fn face_offsets(&self) -> &[f64] {
+        &self.offsets
+    }
+
+    /// The edges, each as two vertex indices (smaller first).
+    pub fn edges(&self) -> &[[usize; 2]] {
+        &self.edges
+    }
+
+    /// The unit edge directions, one per class of parallel edges.
+    pub fn edge_directions(&self) -> &[Vec3] {
+        &self.directions
+    }
+
+    /// The enclosed volume.
+    pub fn volume(&self) -> f64 {
+        self.volume
+    }
+
+    /// The total area of the faces.
+    pub fn surface_area(&self) -> f64 {
+        self.surface_area
+    }
+
+    /// The largest distance of a vertex from the centroid.
+    pub fn circumradius(&self) -> f64 {
+        self.circumradius
+    }
+
+    /// The radius of the largest ball about the centroid inside the solid.
+    pub fn inradius(&self) -> f64 {
+        self.inradius
+    }
+
+    /// Whether −v is a vertex for every vertex v (within the hull tolerance).
+    pub fn is_centrally_symmetric(&self) -> bool {
+        self.centrally_symmetric
+    }
+
+    /// The support point: a vertex maximising `n · v`.
+    #[inline]
+    pub fn support_point(&self, n: &Vec3) -> Vec3 {
+        let mut best = self.vertices[0];
+        let mut height = best.dot(n);
+        for v in &self.vertices[1..] {
+            let h = v.dot(n);
+            if h > height {
+                height = h;
+                best = *v;
+            }
+        }
+        best
+    }
+
+    /// The lowest and highest value of `n · v` over the vertices.
+    #[inline]
+    pub(crate) fn extent(&self, n: &Vec3) -> (f64, f64) {
+        let mut low = f64::INFINITY;
+        let mut high = f64::NEG_INFINITY;
+        for v in &self.vertices {
+            let h = v.dot(n);
+            low = low.min(h);
+            high = high.max(h);
+        }
+        (low, high)
+    }
+}

@@ -1,0 +1,70 @@
+//! Volume, centroid, areas, radii and symmetry of a hull, in closed form
+//! (exact sums over the faces of the given vertices).
+
+use super::Polyhedron;
+use super::hull::{HULL_TOLERANCE, newell};
+use crate::Vec3;
+
+/// The polyhedron of a validated hull, recentred on its volume centroid.
+pub(super) fn build(points: Vec<Vec3>, faces: Vec<Vec<usize>>) -> Polyhedron {
+    let reference = points.iter().sum::<Vec3>() / points.len() as f64;
+    let mut volume = 0.0;
+    let mut moment = Vec3::zeros();
+    for face in &faces {
+        let p0 = points[face[0]] - reference;
+        for k in 1..face.len() - 1 {
+            let (p1, p2) = (points[face[k]] - reference, points[face[k + 1]] - reference);
+            let v = p0.dot(&p1.cross(&p2)) / 6.0;
+            volume += v;
+            moment += v * (p0 + p1 + p2) / 4.0;
+        }
+    }
+    let centroid = reference + moment / volume;
+    let vertices: Vec<Vec3> = points.iter().map(|p| p - centroid).collect();
+
+    let mut normals = Vec::with_capacity(faces.len());
+    let mut offsets = Vec::with_capacity(faces.len());
+    let mut surface_area = 0.0;
+    for face in &faces {
+        let twice_area = newell(&vertices, face);
+        surface_area += twice_area.norm() / 2.0;
+        let normal = twice_area.normalize();
+        let centre = face.iter().map(|&i| vertices[i]).sum::<Vec3>() / face.len() as f64;
+        normals.push(normal);
+        offsets.push(normal.dot(&centre));
+    }
+
+    let mut edges: Vec<[usize; 2]> = faces
+        .iter()
+        .flat_map(|f| (0..f.len()).map(move |k| (f[k], f[(k + 1) % f.len()])))
+        .filter(|(u, v)| u < v)
+        .map(|(u, v)| [u, v])
+        .collect();
+    edges.sort_unstable();
+    let mut directions: Vec<Vec3> = Vec::new();
+    for [u, v] in &edges {
+        let d = (vertices[*v] - vertices[*u]).normalize();
+        if !directions.iter().any(|e| e.cross(&d).norm() <= 1e-12) {
+            directions.push(d);
+        }
+    }
+
+    let circumradius = vertices.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let inradius = offsets.iter().copied().fold(f64::INFINITY, f64::min);
+    let tol = HULL_TOLERANCE * circumradius;
+    let centrally_symmetric = vertices.iter().all(|v| vertices.iter().any(|w| (v + w).norm() <= tol));
+    let volume = volume.abs();
+    Polyhedron {
+        vertices,
+        faces,
+        normals,
+        offsets,
+        edges,
+        directions,
+        volume,
+        surface_area,
+        circumradius,
+        inradius,
+        centrally_symmetric,
+    }
+}
