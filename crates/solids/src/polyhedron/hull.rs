@@ -147,39 +147,54 @@ fn pivot(points: &[Vec3], u: usize, v: usize) -> Plane {
     Plane { origin: pv, normal: axis.cross(&(best - pv)).normalize() }
 }
 
-/// The points on a supporting plane, ordered counter-clockwise seen from
-/// outside; every one must be a strict corner of the polygon, and the plane
-/// (refitted to the polygon) must support all points.
+/// The points on a supporting plane, as the corners of their convex polygon
+/// counter-clockwise seen from outside (Andrew's monotone chain in the
+/// plane); a point on the plane that is not a strict corner is refused, and
+/// the plane (refitted to the polygon) must support all points.
 fn face_polygon(points: &[Vec3], plane: &Plane, tol: f64) -> Result<Vec<usize>, SolidError> {
     let on: Vec<usize> =
         (0..points.len()).filter(|&i| (points[i] - plane.origin).dot(&plane.normal).abs() <= tol).collect();
-    let centre = on.iter().map(|&i| points[i]).sum::<Vec3>() / on.len() as f64;
-    let e1 = (points[on[0]] - centre).normalize();
+    if on.len() < 3 {
+        return Err(SolidError::Degenerate(on.first().map_or(1, |i| i + 1)));
+    }
+    let e1 = (points[on[1]] - points[on[0]]).normalize();
     let e2 = plane.normal.cross(&e1);
-    let angle = |i: usize| {
-        let p = points[i] - centre;
-        p.dot(&e2).atan2(p.dot(&e1))
+    let flat = |i: usize| {
+        let p = points[i] - points[on[0]];
+        (p.dot(&e1), p.dot(&e2))
     };
-    let mut polygon = on;
-    polygon.sort_by(|&i, &j| angle(i).total_cmp(&angle(j)));
-    let m = polygon.len();
-    if m < 3 {
-        return Err(SolidError::Degenerate(polygon[0] + 1));
-    }
-    let normal = newell(points, &polygon).normalize();
-    for k in 0..m {
-        let (p, q, r) = (points[polygon[(k + m - 1) % m]], points[polygon[k]], points[polygon[(k + 1) % m]]);
-        let turn = (q - p).cross(&(r - q)).dot(&normal);
-        let scale = (q - p).norm().max((r - q).norm());
-        // Straight (on an edge) or reflex (inside the face): not a corner.
-        if turn <= tol * scale {
-            return Err(SolidError::NotACorner(polygon[k] + 1));
+    let mut sorted = on.clone();
+    sorted.sort_by(|&i, &j| {
+        let (a, b) = (flat(i), flat(j));
+        a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1))
+    });
+    // Twice the signed area of (o, a, b) in the plane, against a tolerance
+    // that scales with the lengths involved.
+    let turns_left = |o: usize, a: usize, b: usize| {
+        let (po, pa, pb) = (flat(o), flat(a), flat(b));
+        let (ux, uy, vx, vy) = (pa.0 - po.0, pa.1 - po.1, pb.0 - po.0, pb.1 - po.1);
+        ux * vy - uy * vx > tol * (ux.hypot(uy) + vx.hypot(vy))
+    };
+    let mut chain: Vec<usize> = Vec::with_capacity(2 * sorted.len());
+    for pass in [&sorted[..], &sorted.iter().rev().copied().collect::<Vec<_>>()[..]] {
+        let floor = chain.len();
+        for &i in pass {
+            while chain.len() >= floor + 2 && !turns_left(chain[chain.len() - 2], chain[chain.len() - 1], i) {
+                chain.pop();
+            }
+            chain.push(i);
         }
+        chain.pop();
     }
+    if let Some(&i) = on.iter().find(|i| !chain.contains(i)) {
+        return Err(SolidError::NotACorner(i + 1));
+    }
+    let centre = chain.iter().map(|&i| points[i]).sum::<Vec3>() / chain.len() as f64;
+    let normal = newell(points, &chain).normalize();
     if let Some(i) = (0..points.len()).find(|&i| (points[i] - centre).dot(&normal) > tol) {
         return Err(SolidError::Degenerate(i + 1));
     }
-    Ok(polygon)
+    Ok(chain)
 }
 
 /// Newell's vector of a planar polygon: twice its area times its unit normal.
