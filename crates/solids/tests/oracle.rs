@@ -240,3 +240,31 @@ fn cube_contacts() {
     let deeper = Pose::from_parts(nalgebra::Translation3::new(reach * (1.0 - 1e-9), 0.0, 0.0), turned);
     assert!(overlaps(&cube, &cube, &deeper));
 }
+
+/// The superball of p = 1/2 is |x| + |y| + |z| ≤ 1, the unit-circumradius
+/// octahedron, and a spherocylinder of aspect 0 is the unit ball: the
+/// general solver must agree with the polyhedron and ball paths.
+#[test]
+fn limits_agree_with_the_exact_paths() {
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let octahedron = Solid::Polyhedron(Platonic::Octahedron.polyhedron());
+    let superball = Solid::Superball(Superball::new(0.5).unwrap());
+    let ball = Solid::Sphere(Sphere::new(1.0).unwrap());
+    let capsule = Solid::Spherocylinder(Spherocylinder::new(0.0).unwrap());
+    let cube = Solid::Polyhedron(Platonic::Cube.polyhedron());
+    for _ in 0..5000 {
+        let pose = random_pose(&mut rng, &octahedron, &octahedron);
+        if separation(&octahedron, &octahedron, &pose).distance.abs() > 1e-9 {
+            assert_eq!(
+                overlaps(&superball, &superball, &pose),
+                overlaps(&octahedron, &octahedron, &pose),
+                "{pose:?}"
+            );
+            assert_eq!(overlaps(&superball, &cube, &pose), overlaps(&octahedron, &cube, &pose), "{pose:?}");
+        }
+        let pose = random_pose(&mut rng, &ball, &cube);
+        if separation(&ball, &cube, &pose).distance.abs() > 1e-9 {
+            assert_eq!(overlaps(&capsule, &cube, &pose), overlaps(&ball, &cube, &pose), "{pose:?}");
+        }
+    }
+}
