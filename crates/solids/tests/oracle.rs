@@ -268,3 +268,46 @@ fn limits_agree_with_the_exact_paths() {
         }
     }
 }
+
+/// The gradient of the separation in B's pose matches finite differences
+/// (translation along each axis, a small turn about each axis).
+#[test]
+fn separation_gradient_matches_finite_differences() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut solids = round();
+    solids.extend(curved());
+    for a in &solids {
+        for b in &solids {
+            for _ in 0..20 {
+                let q = common::random_rotation(&mut rng);
+                let n = common::random_direction(&mut rng);
+                let pose = tangent_pose(a, b, q, n, 0.05);
+                let s = separation(a, b, &pose);
+                let centre = pose.translation.vector;
+                let (dt, dr) = s.gradient_in_b(&centre);
+                let h = 1e-6;
+                for axis in 0..3 {
+                    let mut e = nalgebra::Vector3::zeros();
+                    e[axis] = h;
+                    let shifted = Pose::from_parts(nalgebra::Translation3::from(centre + e), pose.rotation);
+                    let numeric = (separation(a, b, &shifted).distance - s.distance) / h;
+                    assert!(
+                        (numeric - dt[axis]).abs() < 1e-4,
+                        "{a:?} {b:?}: ∂/∂r {numeric} against {}",
+                        dt[axis]
+                    );
+                    let turned = Pose::from_parts(
+                        pose.translation,
+                        UnitQuaternion::from_scaled_axis(e) * pose.rotation,
+                    );
+                    let numeric = (separation(a, b, &turned).distance - s.distance) / h;
+                    assert!(
+                        (numeric - dr[axis]).abs() < 1e-4,
+                        "{a:?} {b:?}: ∂/∂ω {numeric} against {}",
+                        dr[axis]
+                    );
+                }
+            }
+        }
+    }
+}

@@ -42,7 +42,7 @@ use support::Placed;
 
 use crate::{Pose, Solid, Vec3};
 
-/// The signed separation of two solids and its direction.
+/// The signed separation of two solids, its direction and witness points.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Separation {
     /// The distance between the solids, or minus their penetration depth.
@@ -50,6 +50,21 @@ pub struct Separation {
     /// The unit direction, in A's frame from A towards B, along which the
     /// distance is attained: moving B by −distance along it makes them touch.
     pub normal: Vec3,
+    /// A's point farthest along `normal` (A's frame).
+    pub on_a: Vec3,
+    /// B's point farthest along −`normal` (A's frame).
+    pub on_b: Vec3,
+}
+
+impl Separation {
+    /// The gradient of the distance in B's pose, by the envelope theorem:
+    /// (∂/∂ translation, ∂/∂ rotation vector about B's centre `b_centre`),
+    /// in A's frame. With support faces (polyhedra) it is one subgradient.
+    /// A's gradient is the negative of B's taken about A's centre (the
+    /// origin): (−normal, −on_a × normal).
+    pub fn gradient_in_b(&self, b_centre: &Vec3) -> (Vec3, Vec3) {
+        (self.normal, (self.on_b - b_centre).cross(&self.normal))
+    }
 }
 
 /// Whether `a` and `b` (placed in `a`'s frame by `b_in_a`) overlap by more
@@ -134,7 +149,7 @@ pub fn separation(a: &Solid, b: &Solid, b_in_a: &Pose) -> Separation {
     }
     let pair = Placed::new(a, b, b_in_a);
     if let Some((distance, normal)) = gjk::distance(&pair, 1e-14) {
-        return Separation { distance, normal };
+        return witnessed(&pair, distance, normal);
     }
     let (distance, normal) = match (a, b) {
         (Solid::Polyhedron(pa), Solid::Polyhedron(pb)) => {
@@ -146,7 +161,14 @@ pub fn separation(a: &Solid, b: &Solid, b_in_a: &Pose) -> Separation {
             ascent::ascend(&pair, start, f64::INFINITY)
         }
     };
-    Separation { distance, normal }
+    witnessed(&pair, distance, normal)
+}
+
+/// The separation with the support points along its normal.
+fn witnessed(pair: &Placed, distance: f64, normal: Vec3) -> Separation {
+    let on_a = pair.a.support_point(&normal);
+    let on_b = pair.offset + pair.rotation * pair.b.support_point(&pair.rotation.tr_mul(&-normal));
+    Separation { distance, normal, on_a, on_b }
 }
 
 /// Spheres and spherocylinders: the distance between their centres or axis
@@ -158,7 +180,7 @@ fn round_separation(a: &Solid, b: &Solid, b_in_a: &Pose) -> Separation {
     let (pb, rb, ub, hb) = round_axis(b, &rotation, &d);
     let (qa, qb) = round::nearest_on_segments(pa, ua, ha, pb, ub, hb);
     let (distance, normal) = round::balls(qa, ra, qb, rb);
-    Separation { distance, normal }
+    Separation { distance, normal, on_a: qa + ra * normal, on_b: qb - rb * normal }
 }
 
 /// A sphere or spherocylinder as an axis segment (centre, unit direction,
