@@ -1,7 +1,8 @@
 //! The overlap test against the independent oracles on many poses per pair,
 //! printing the disagreements: `cargo run --release -p densest-solids
 //! --example oracle -- [RANDOM [NEAR [PAIR…]]]` (defaults 1000000 random
-//! and 100000 near-tangent poses, every pair).
+//! and 100000 near-tangent poses, every pair: each solid with itself, then
+//! the mixed pairs named `a-b`).
 //!
 //! Random poses: rotation uniform, offset uniform where the circumspheres
 //! meet; the oracle is parry3d-f64's `intersection_test` (polyhedra,
@@ -46,6 +47,27 @@ fn solids() -> Vec<(&'static str, Solid)> {
     ]
 }
 
+/// The mixed pairs run after the pairs of equal solids.
+const MIXED: [(&str, &str); 6] = [
+    ("sphere", "cube"),
+    ("spherocylinder", "icosahedron"),
+    ("tetrahedron", "truncated_icosahedron"),
+    ("ellipsoid", "superball"),
+    ("superball", "cube"),
+    ("ellipsoid", "tetrahedron"),
+];
+
+/// The bracket of a solid: its own hull twice for a polyhedron.
+fn brackets_of(s: &Solid) -> Bracket {
+    match parry_shape(s) {
+        Some(shape) if matches!(s, Solid::Polyhedron(_)) => {
+            let hull = shape.as_convex_polyhedron().expect("a polyhedron's parry shape is a hull").clone();
+            Bracket { inner: hull.clone(), outer: hull }
+        }
+        _ => bracket(s, 600),
+    }
+}
+
 /// Whether parry's signed distance lies in the tangency band [−τR, τR),
 /// where parry's "any penetration" and our "deeper than τR" may differ.
 fn in_band(signed: f64, band: f64) -> bool {
@@ -73,19 +95,27 @@ fn main() {
         std::process::exit(2);
     };
     let only: Vec<&String> = args.iter().skip(2).collect();
-    for (seed, (name, s)) in solids().into_iter().enumerate() {
-        if !only.is_empty() && !only.iter().any(|o| o.as_str() == name) {
+    let all = solids();
+    let by_name = |n: &str| all.iter().find(|(m, _)| *m == n).map(|(_, s)| s.clone()).unwrap();
+    let mut pairs: Vec<(String, Solid, Solid)> =
+        all.iter().map(|(n, s)| (n.to_string(), s.clone(), s.clone())).collect();
+    for (a, b) in MIXED {
+        pairs.push((format!("{a}-{b}"), by_name(a), by_name(b)));
+    }
+    for (seed, (name, s, t)) in pairs.into_iter().enumerate() {
+        if !only.is_empty() && !only.contains(&&name) {
             continue;
         }
-        let oracle = match parry_shape(&s) {
-            Some(shape) => Oracle::Parry(shape, parry_shape(&s).unwrap()),
-            None => Oracle::Brackets(Box::new(bracket(&s, 600)), Box::new(bracket(&s, 600))),
+        let oracle = match (parry_shape(&s), parry_shape(&t)) {
+            (Some(a), Some(b)) => Oracle::Parry(a, b),
+            _ => Oracle::Brackets(Box::new(brackets_of(&s)), Box::new(brackets_of(&t))),
         };
         let mut rng = ChaCha8Rng::seed_from_u64(seed as u64);
-        let band = CONTACT_TOLERANCE * s.circumradius();
+        let size = s.circumradius().max(t.circumradius());
+        let band = CONTACT_TOLERANCE * size;
         let (mut disagree, mut outside, mut undecided) = (0usize, 0usize, 0usize);
         for _ in 0..random {
-            let pose = common::random_pose(&mut rng, &s, &s);
+            let pose = common::random_pose(&mut rng, &s, &t);
             let truth = match &oracle {
                 Oracle::Parry(a, b) => Some(parry_overlaps(a.as_ref(), b.as_ref(), &pose)),
                 Oracle::Brackets(a, b) => bracket_verdict(a, b, &pose),
@@ -94,7 +124,7 @@ fn main() {
                 undecided += 1;
                 continue;
             };
-            if overlaps(&s, &s, &pose) != truth {
+            if overlaps(&s, &t, &pose) != truth {
                 disagree += 1;
                 if in_band(parry_signed(&oracle, &pose), band) {
                     continue;
@@ -104,19 +134,19 @@ fn main() {
                     println!(
                         "  {name} random: ours {}, oracle {truth}; δ ours {:e}, parry {:e}; {pose:?}",
                         !truth,
-                        separation(&s, &s, &pose).distance,
+                        separation(&s, &t, &pose).distance,
                         parry_signed(&oracle, &pose)
                     );
                 }
             }
         }
-        let smooth = !matches!(s, Solid::Polyhedron(_));
+        let smooth = !matches!(s, Solid::Polyhedron(_)) && !matches!(t, Solid::Polyhedron(_));
         let (mut near_disagree, mut near_outside, mut parry_wrong) = (0usize, 0usize, 0usize);
         for _ in 0..near {
             let q = common::random_rotation(&mut rng);
             let n = common::random_direction(&mut rng);
-            let gap = common::random_gap(&mut rng, s.circumradius());
-            let pose = common::tangent_pose(&s, &s, q, n, gap);
+            let gap = common::random_gap(&mut rng, size);
+            let pose = common::tangent_pose(&s, &t, q, n, gap);
             let parry = match &oracle {
                 Oracle::Parry(a, b) => Some(parry_overlaps(a.as_ref(), b.as_ref(), &pose)),
                 Oracle::Brackets(..) => None,
@@ -134,7 +164,7 @@ fn main() {
                 parry_wrong += 1;
             }
             if let Some(truth) = truth
-                && overlaps(&s, &s, &pose) != truth
+                && overlaps(&s, &t, &pose) != truth
             {
                 near_disagree += 1;
                 if !smooth && gap < 0.0 && in_band(parry_signed(&oracle, &pose), band) {
@@ -145,7 +175,7 @@ fn main() {
                     println!(
                         "  {name} near: ours {}, truth {truth}; gap {gap:e}; δ ours {:e}, parry {:e}; {pose:?}",
                         !truth,
-                        separation(&s, &s, &pose).distance,
+                        separation(&s, &t, &pose).distance,
                         parry_signed(&oracle, &pose)
                     );
                 }

@@ -60,7 +60,7 @@ pub(crate) fn decide(pair: &Placed, tol: f64) -> Verdict {
                 return if simplex.inner_margin() > tol + margin {
                     Verdict::Overlap
                 } else {
-                    Verdict::Undecided(best)
+                    super::epa::expand(pair, &simplex.points, tol, margin)
                 };
             }
         }

@@ -11,7 +11,8 @@
 //!    segments, in closed form;
 //! 3. polyhedra: GJK on vertex supports, ended by a certificate (an axis
 //!    with s(n) ≥ −τR, or a tetrahedron of the Minkowski difference holding
-//!    a ball of radius τR); undecided, the separating-axis test over face
+//!    a ball of radius τR), grown by EPA when the tetrahedron holds the
+//!    origin too near a face; undecided, the separating-axis test over face
 //!    normals and edge × edge axes, which gives δ exactly when it is ≤ 0;
 //! 4. ellipsoids: the Perram–Wertheim contact function;
 //! 5. every other pair (superballs, mixed): GJK as in 3, undecided, an
@@ -29,6 +30,7 @@
 
 mod ascent;
 mod ellipsoids;
+mod epa;
 mod gjk;
 mod round;
 mod sat;
