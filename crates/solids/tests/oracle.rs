@@ -68,6 +68,37 @@ fn check_invariances(a: &Solid, b: &Solid, pose: &Pose, rng: &mut impl Rng, tol_
     }
 }
 
+/// The largest separation over every face normal and every edge × edge
+/// cross product (no deduplication, no Gauss map), from vertex projections.
+fn brute_force_sat(a: &densest_solids::Polyhedron, b: &densest_solids::Polyhedron, pose: &Pose) -> f64 {
+    let world: Vec<nalgebra::Vector3<f64>> =
+        b.vertices().iter().map(|v| (pose * nalgebra::Point3::from(*v)).coords).collect();
+    let interval = |points: &[nalgebra::Vector3<f64>], n: &nalgebra::Vector3<f64>| {
+        points
+            .iter()
+            .map(|p| p.dot(n))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x), h.max(x)))
+    };
+    let edge = |points: &[nalgebra::Vector3<f64>], [u, v]: [usize; 2]| points[v] - points[u];
+    let mut axes: Vec<nalgebra::Vector3<f64>> = a.face_normals().to_vec();
+    axes.extend(b.face_normals().iter().map(|m| pose.rotation * m));
+    for ea in a.edges() {
+        for eb in b.edges() {
+            let c = edge(a.vertices(), *ea).cross(&edge(&world, *eb));
+            if c.norm() > 1e-9 {
+                axes.push(c.normalize());
+            }
+        }
+    }
+    axes.iter()
+        .map(|n| {
+            let (la, ha_) = interval(a.vertices(), n);
+            let (lb, hb_) = interval(&world, n);
+            (lb - ha_).max(la - hb_)
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 #[test]
 fn polyhedra_agree_with_parry_and_brute_force() {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -77,7 +108,7 @@ fn polyhedra_agree_with_parry_and_brute_force() {
             let (pa, pb) = (parry_shape(a).unwrap(), parry_shape(b).unwrap());
             let (Solid::Polyhedron(ha), Solid::Polyhedron(hb)) = (a, b) else { unreachable!() };
             let size = a.circumradius().max(b.circumradius());
-            for _ in 0..3000 {
+            for k in 0..3000 {
                 let pose = random_pose(&mut rng, a, b);
                 let ours = overlaps(a, b, &pose);
                 let sep = separation(a, b, &pose).distance;
@@ -91,6 +122,15 @@ fn polyhedra_agree_with_parry_and_brute_force() {
                 }
                 if brute_force_overlap(ha, hb, &pose, 1e-9 * size) {
                     assert!(ours, "brute force proves overlap at {pose:?}");
+                }
+                // The depth of the separating-axis test is that of a brute-force
+                // SAT over every axis.
+                if sep < 0.0 && k % 4 == 0 {
+                    let brute = brute_force_sat(ha, hb, &pose);
+                    assert!(
+                        (brute - sep).abs() < 1e-12 * size,
+                        "δ {sep} against brute force {brute} at {pose:?}"
+                    );
                 }
                 // The separation agrees with the predicate away from the band.
                 if sep < -2.0 * CONTACT_TOLERANCE * size {

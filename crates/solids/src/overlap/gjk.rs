@@ -35,9 +35,14 @@ pub(crate) fn decide(pair: &Placed, tol: f64) -> Verdict {
     if v.norm_squared() == 0.0 {
         v = Vec3::z();
     }
-    let mut simplex = Simplex::new(pair.support(&(-v)));
+    // The first support, along the centre line, is also the first axis.
     let mut best = v.normalize();
-    v = simplex.points[0];
+    let (s, w) = pair.separation_along(&best);
+    if s >= -tol + margin {
+        return Verdict::Apart(best);
+    }
+    let mut simplex = Simplex::new(w);
+    v = w;
     for _ in 0..MAX_STEPS {
         let length = v.norm();
         if length <= margin {

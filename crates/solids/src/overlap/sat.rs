@@ -17,6 +17,11 @@ use crate::{Polyhedron, Vec3};
 /// at all (parallel edges); their facet is covered by the face normals.
 const PARALLEL: f64 = 1e-30;
 
+/// Edge-pair values above the apart threshold minus this (relative to the
+/// size) are recomputed from the vertex extents: far above the arcs test's
+/// rounding, far below any gap that matters for the speed.
+const RECHECK: f64 = 1e-8;
+
 /// The largest separation over the complete axis set, and its unit axis
 /// (from A towards B), stopping early once it exceeds `enough`.
 pub(crate) fn max_separation(
@@ -26,6 +31,7 @@ pub(crate) fn max_separation(
     offset: &Vec3,
     enough: f64,
 ) -> (f64, Vec3) {
+    let scale = a.circumradius() + b.circumradius();
     let mut best = (f64::NEG_INFINITY, Vec3::z());
     let mut consider = |s: f64, n: Vec3| {
         if s > best.0 {
@@ -46,19 +52,41 @@ pub(crate) fn max_separation(
             return best;
         }
     }
-    for e_b in b.edge_directions() {
-        let e_b = rotation * e_b;
-        for e_a in a.edge_directions() {
-            let c = e_a.cross(&e_b);
-            let length = c.norm_squared();
-            if length < PARALLEL {
+    // Edge pairs: only those whose Gauss-map arcs cross (A's normals against
+    // B's negated ones) bound the Minkowski difference (Gregorius, GDC 2013).
+    for arc_b in b.arcs() {
+        let (c, d) = (-(rotation * arc_b.first), -(rotation * arc_b.second));
+        let d_x_c = d.cross(&c);
+        let vector_b = rotation * arc_b.vector;
+        let start_b = offset + rotation * arc_b.start;
+        for arc_a in a.arcs() {
+            let (cba, dba) = (c.dot(&arc_a.second_x_first), d.dot(&arc_a.second_x_first));
+            if cba * dba >= 0.0 {
                 continue;
             }
-            let n = c / length.sqrt();
-            let (low_a, high_a) = a.extent(&n);
-            let (low_b, high_b) = b.extent(&rotation.tr_mul(&n));
-            let shift = n.dot(offset);
-            if consider(shift + low_b - high_a, n) || consider(low_a - shift - high_b, -n) {
+            let (adc, bdc) = (arc_a.first.dot(&d_x_c), arc_a.second.dot(&d_x_c));
+            if adc * bdc >= 0.0 || cba * bdc <= 0.0 {
+                continue;
+            }
+            let cross = arc_a.vector.cross(&vector_b);
+            let length = cross.norm_squared();
+            if length < PARALLEL * arc_a.vector.norm_squared() * vector_b.norm_squared() {
+                continue;
+            }
+            let mut n = cross / length.sqrt();
+            if n.dot(&arc_a.start) < 0.0 {
+                n = -n;
+            }
+            // The edges' gap along n; an upper bound of s(n) if the arcs
+            // test erred, so a value that could prove "apart" is recomputed
+            // from the extents (a lower bound).
+            let mut s = n.dot(&(start_b - arc_a.start));
+            if s > enough.min(0.0) - RECHECK * scale {
+                let (_, high_a) = a.extent(&n);
+                let (low_b, _) = b.extent(&rotation.tr_mul(&n));
+                s = n.dot(offset) + low_b - high_a;
+            }
+            if consider(s, n) {
                 return best;
             }
         }

@@ -10,6 +10,23 @@ pub use hull::HULL_TOLERANCE;
 use crate::Vec3;
 use crate::error::SolidError;
 
+/// An edge as the separating-axis test sees it: a vertex, the edge vector,
+/// and the normals of its two faces, whose great-circle arc is the edge's
+/// image on the Gauss map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct EdgeArc {
+    /// One end of the edge.
+    pub start: Vec3,
+    /// The other end minus `start`.
+    pub vector: Vec3,
+    /// The normal of one face at the edge.
+    pub first: Vec3,
+    /// The normal of the other face.
+    pub second: Vec3,
+    /// second × first (along the edge).
+    pub second_x_first: Vec3,
+}
+
 /// A convex polyhedron with its volume centroid at the origin.
 ///
 /// Faces are the hull's planar polygons (coplanar triangles merged), each a
@@ -23,6 +40,7 @@ pub struct Polyhedron {
     normals: Vec<Vec3>,
     offsets: Vec<f64>,
     edges: Vec<[usize; 2]>,
+    arcs: Vec<EdgeArc>,
     directions: Vec<Vec3>,
     volume: f64,
     surface_area: f64,
@@ -90,6 +108,11 @@ impl Polyhedron {
     /// The edges, each as two vertex indices (smaller first).
     pub fn edges(&self) -> &[[usize; 2]] {
         &self.edges
+    }
+
+    /// The edges with their faces' normals, for the separating-axis test.
+    pub(crate) fn arcs(&self) -> &[EdgeArc] {
+        &self.arcs
     }
 
     /// The unit edge directions, one per class of parallel edges.

@@ -1,8 +1,8 @@
 //! Volume, centroid, areas, radii and symmetry of a hull, in closed form
 //! (exact sums over the faces of the given vertices).
 
-use super::Polyhedron;
 use super::hull::{HULL_TOLERANCE, newell};
+use super::{EdgeArc, Polyhedron};
 use crate::Vec3;
 
 /// The polyhedron of a validated hull, recentred on its volume centroid.
@@ -41,6 +41,27 @@ pub(super) fn build(points: Vec<Vec3>, faces: Vec<Vec<usize>>) -> Polyhedron {
         .map(|(u, v)| [u, v])
         .collect();
     edges.sort_unstable();
+    let faces_at = |u: usize, v: usize| {
+        let holds =
+            |f: &Vec<usize>, a: usize, b: usize| (0..f.len()).any(|k| f[k] == a && f[(k + 1) % f.len()] == b);
+        let first = faces.iter().position(|f| holds(f, u, v));
+        let second = faces.iter().position(|f| holds(f, v, u));
+        (first.unwrap_or(0), second.unwrap_or(0))
+    };
+    let arcs = edges
+        .iter()
+        .map(|&[u, v]| {
+            let (f, g) = faces_at(u, v);
+            let (first, second) = (normals[f], normals[g]);
+            EdgeArc {
+                start: vertices[u],
+                vector: vertices[v] - vertices[u],
+                first,
+                second,
+                second_x_first: second.cross(&first),
+            }
+        })
+        .collect();
     let mut directions: Vec<Vec3> = Vec::new();
     for [u, v] in &edges {
         let d = (vertices[*v] - vertices[*u]).normalize();
@@ -60,6 +81,7 @@ pub(super) fn build(points: Vec<Vec3>, faces: Vec<Vec<usize>>) -> Polyhedron {
         normals,
         offsets,
         edges,
+        arcs,
         directions,
         volume,
         surface_area,
