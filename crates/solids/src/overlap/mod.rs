@@ -13,7 +13,8 @@
 //!    with s(n) ≥ −τR, or a tetrahedron of the Minkowski difference holding
 //!    a ball of radius τR), grown by EPA when the tetrahedron holds the
 //!    origin too near a face; undecided, the separating-axis test over face
-//!    normals and edge × edge axes, which gives δ exactly when it is ≤ 0;
+//!    normals and the edge × edge axes of the Minkowski difference's facets,
+//!    which gives δ exactly when it is ≤ 0;
 //! 4. ellipsoids: the Perram–Wertheim contact function;
 //! 5. every other pair (superballs, mixed): GJK as in 3, undecided, an
 //!    ascent of s(n) for an apart certificate, else overlap.
@@ -24,7 +25,7 @@
 //! apart. The other way the test is conservative: it may call overlapping a
 //! pair with −τR ≤ δ < β. For spheres, spherocylinders and ellipsoids
 //! β ≤ 0; for polyhedra β is rounding (≈ 1e-13 R) except for edge pairs
-//! within about 1e-8 rad of parallel; for the other curved pairs β is what
+//! within about 1e-8 rad of parallel (see `sat`); for the other curved pairs β is what
 //! the ascent leaves, below 1·τR on the oracle's near-tangent poses. The
 //! band stated and tested is −τR ≤ δ < τR: outside it the answer is exact.
 
@@ -98,10 +99,10 @@ pub fn overlaps_within(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64) -> bool {
     if core > 0.0 && distance_squared < core * core * (1.0 - 1e-12) {
         return true;
     }
+    if let (Some(ra), Some(rb)) = (as_round(a), as_round(b)) {
+        return round_separation(ra, rb, b_in_a).distance < -tol;
+    }
     match (a, b) {
-        (Solid::Sphere(_) | Solid::Spherocylinder(_), Solid::Sphere(_) | Solid::Spherocylinder(_)) => {
-            round_separation(a, b, b_in_a).distance < -tol
-        }
         (Solid::Ellipsoid(ea), Solid::Ellipsoid(eb)) => {
             let rotation = b_in_a.rotation.to_rotation_matrix().into_inner();
             let needed = (1.0 - tol / reach).powi(2);
@@ -145,9 +146,8 @@ pub fn overlaps_within(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64) -> bool {
 /// ascent's local maximum of s(n) from the centre line, which is −(the
 /// penetration depth) near contact.
 pub fn separation(a: &Solid, b: &Solid, b_in_a: &Pose) -> Separation {
-    if let (Solid::Sphere(_) | Solid::Spherocylinder(_), Solid::Sphere(_) | Solid::Spherocylinder(_)) = (a, b)
-    {
-        return round_separation(a, b, b_in_a);
+    if let (Some(ra), Some(rb)) = (as_round(a), as_round(b)) {
+        return round_separation(ra, rb, b_in_a);
     }
     let pair = Placed::new(a, b, b_in_a);
     if let Some((distance, normal)) = gjk::distance(&pair, 1e-14) {
@@ -173,27 +173,21 @@ fn witnessed(pair: &Placed, distance: f64, normal: Vec3) -> Separation {
     Separation { distance, normal, on_a, on_b }
 }
 
-/// Spheres and spherocylinders: the distance between their centres or axis
-/// segments minus the radii.
-fn round_separation(a: &Solid, b: &Solid, b_in_a: &Pose) -> Separation {
-    let rotation = b_in_a.rotation.to_rotation_matrix().into_inner();
-    let d = b_in_a.translation.vector;
-    let (pa, ra, ua, ha) = round_axis(a, &nalgebra::Matrix3::identity(), &Vec3::zeros());
-    let (pb, rb, ub, hb) = round_axis(b, &rotation, &d);
-    let (qa, qb) = round::nearest_on_segments(pa, ua, ha, pb, ub, hb);
-    let (distance, normal) = round::balls(qa, ra, qb, rb);
-    Separation { distance, normal, on_a: qa + ra * normal, on_b: qb - rb * normal }
+/// A sphere or spherocylinder as (radius, half length of its axis along z).
+fn as_round(s: &Solid) -> Option<(f64, f64)> {
+    match s {
+        Solid::Sphere(ball) => Some((ball.radius, 0.0)),
+        Solid::Spherocylinder(capsule) => Some((capsule.radius, capsule.half_length)),
+        Solid::Polyhedron(_) | Solid::Ellipsoid(_) | Solid::Superball(_) => None,
+    }
 }
 
-/// A sphere or spherocylinder as an axis segment (centre, unit direction,
-/// half length) and a radius.
-fn round_axis(s: &Solid, rotation: &nalgebra::Matrix3<f64>, offset: &Vec3) -> (Vec3, f64, Vec3, f64) {
-    match s {
-        Solid::Sphere(ball) => (*offset, ball.radius, Vec3::z(), 0.0),
-        Solid::Spherocylinder(capsule) => {
-            let (centre, direction, half) = round::axis(capsule, rotation, offset);
-            (centre, capsule.radius, direction, half)
-        }
-        _ => unreachable!("round_axis is called on spheres and spherocylinders only"),
-    }
+/// Spheres and spherocylinders, each as (radius, half length): the distance
+/// between their axis segments minus the radii.
+fn round_separation((ra, ha): (f64, f64), (rb, hb): (f64, f64), b_in_a: &Pose) -> Separation {
+    let d = b_in_a.translation.vector;
+    let axis_b = b_in_a.rotation * Vec3::z();
+    let (qa, qb) = round::nearest_on_segments(Vec3::zeros(), Vec3::z(), ha, d, axis_b, hb);
+    let (distance, normal) = round::balls(qa, ra, qb, rb);
+    Separation { distance, normal, on_a: qa + ra * normal, on_b: qb - rb * normal }
 }

@@ -2,9 +2,7 @@
 //! centres, or between a centre and an axis segment, or between two axis
 //! segments, minus the radii.
 
-use nalgebra::Matrix3;
-
-use crate::{Spherocylinder, Vec3};
+use crate::Vec3;
 
 /// The points of the segments p + s·u and q + t·v (|s| ≤ hp, |t| ≤ hq,
 /// u and v unit) nearest each other (Vega & Lago, Comput. Chem., 1994;
@@ -22,12 +20,6 @@ pub(crate) fn nearest_on_segments(p: Vec3, u: Vec3, hp: f64, q: Vec3, v: Vec3, h
         s = (b * t - c).clamp(-hp, hp);
     }
     (p + u * s, q + v * t)
-}
-
-/// A spherocylinder's axis in a frame: its centre, unit direction and half
-/// length.
-pub(crate) fn axis(s: &Spherocylinder, rotation: &Matrix3<f64>, offset: &Vec3) -> (Vec3, Vec3, f64) {
-    (*offset, rotation.column(2).into_owned(), s.half_length)
 }
 
 /// The signed separation of two balls of radii `ra`, `rb` about points

@@ -1,13 +1,17 @@
 //! The separating-axis test for two convex polyhedra: the largest
 //! separation over A's face normals, B's face normals and the cross
-//! products of their edge directions.
+//! products of the edge pairs that bound the Minkowski difference (those
+//! whose arcs on the Gauss map cross).
 //!
 //! Those axes hold every facet normal of the Minkowski difference, so when
 //! the polyhedra meet the largest separation over them is exactly −(the
-//! penetration depth), and when they do not it is positive. Each value is a
-//! lower bound of δ for its own (rounded) axis, so the test can only err
-//! towards overlap: for edge pairs within about 1e-8 rad of parallel, whose
-//! cross product has no accurate direction.
+//! penetration depth), and when they do not it is positive. Face values
+//! are lower bounds of δ; an edge pair's gap is one only if its arcs really
+//! cross, so a gap that could prove *apart* is recomputed from the vertex
+//! extents, which makes it a lower bound for its own (rounded) axis. The
+//! test can therefore only err towards overlap: for edge pairs within about
+//! 1e-8 rad of parallel, whose cross product has no accurate direction, or
+//! whose arcs cross within rounding of their ends.
 
 use nalgebra::Matrix3;
 
