@@ -5,9 +5,15 @@
 //! a unit n (from A towards B) is s(n) = n·d − h_A(n) − h_B(−Rᵀn) = n·w,
 //! w the point of D farthest along −n.
 
+use std::cell::Cell;
+
 use nalgebra::Matrix3;
 
 use crate::{Pose, Solid, Vec3};
+
+/// Polyhedra with at least this many vertices find support points by
+/// climbing their vertex graph from the last one found; smaller ones scan.
+const CLIMB_FROM: usize = 20;
 
 /// Two solids, the second placed in the first's frame.
 pub(crate) struct Placed<'a> {
@@ -15,6 +21,8 @@ pub(crate) struct Placed<'a> {
     pub b: &'a Solid,
     pub rotation: Matrix3<f64>,
     pub offset: Vec3,
+    /// The last support vertex of each polyhedron, where the next climb starts.
+    hints: [Cell<usize>; 2],
 }
 
 impl<'a> Placed<'a> {
@@ -25,6 +33,7 @@ impl<'a> Placed<'a> {
             b,
             rotation: b_in_a.rotation.to_rotation_matrix().into_inner(),
             offset: b_in_a.translation.vector,
+            hints: [Cell::new(0), Cell::new(0)],
         }
     }
 
@@ -32,7 +41,8 @@ impl<'a> Placed<'a> {
     #[inline]
     pub fn support(&self, u: &Vec3) -> Vec3 {
         let in_b = self.rotation.tr_mul(u);
-        self.offset + self.rotation * self.b.support_point(&in_b) - self.a.support_point(&(-u))
+        self.offset + self.rotation * support(self.b, &in_b, &self.hints[1])
+            - support(self.a, &(-u), &self.hints[0])
     }
 
     /// The separation s(n) along a unit `n` and the point of D that gives it.
@@ -52,3 +62,16 @@ impl<'a> Placed<'a> {
 /// Relative rounding bound of one separation value (each is a handful of
 /// dot products and one rotation, each within a few ulps).
 pub(crate) const ROUNDING: f64 = 256.0 * f64::EPSILON;
+
+/// A support point of `s` along `n`, climbing from `hint` on large polyhedra.
+#[inline]
+fn support(s: &Solid, n: &Vec3, hint: &Cell<usize>) -> Vec3 {
+    match s {
+        Solid::Polyhedron(p) if p.vertices().len() >= CLIMB_FROM => {
+            let i = p.climb(n, hint.get());
+            hint.set(i);
+            p.vertices()[i]
+        }
+        _ => s.support_point(n),
+    }
+}

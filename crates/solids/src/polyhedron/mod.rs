@@ -41,6 +41,8 @@ pub struct Polyhedron {
     offsets: Vec<f64>,
     edges: Vec<[usize; 2]>,
     arcs: Vec<EdgeArc>,
+    neighbours: Vec<usize>,
+    neighbour_start: Vec<usize>,
     directions: Vec<Vec3>,
     volume: f64,
     surface_area: f64,
@@ -160,6 +162,28 @@ impl Polyhedron {
         best
     }
 
+    /// The index of a vertex maximising `n · v`, by climbing the vertex
+    /// graph from `start`: on a convex polytope a vertex that no neighbour
+    /// improves on is a global maximum.
+    #[inline]
+    pub(crate) fn climb(&self, n: &Vec3, start: usize) -> usize {
+        let mut best = start;
+        let mut height = self.vertices[best].dot(n);
+        loop {
+            let here = best;
+            for &j in &self.neighbours[self.neighbour_start[here]..self.neighbour_start[here + 1]] {
+                let h = self.vertices[j].dot(n);
+                if h > height {
+                    height = h;
+                    best = j;
+                }
+            }
+            if best == here {
+                return best;
+            }
+        }
+    }
+
     /// The lowest and highest value of `n · v` over the vertices.
     #[inline]
     pub(crate) fn extent(&self, n: &Vec3) -> (f64, f64) {
@@ -171,5 +195,28 @@ impl Polyhedron {
             high = high.max(h);
         }
         (low, high)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::families::Archimedean;
+    use crate::Vec3;
+
+    /// Climbing the vertex graph reaches the scan's maximum from every start.
+    #[test]
+    fn climbing_finds_the_support_vertex() {
+        for solid in [Archimedean::TruncatedIcosahedron, Archimedean::SnubDodecahedron, Archimedean::SnubCube]
+        {
+            let p = solid.polyhedron();
+            for k in 0..200 {
+                let t = k as f64 * 0.731;
+                let n = Vec3::new(t.sin() * (2.0 * t).cos(), t.cos(), (3.0 * t).sin() - 0.2);
+                let best = p.support_point(&n).dot(&n);
+                for start in 0..p.vertices().len() {
+                    assert_eq!(p.vertices()[p.climb(&n, start)].dot(&n), best, "{solid:?} from {start}");
+                }
+            }
+        }
     }
 }

@@ -62,6 +62,22 @@ pub(super) fn build(points: Vec<Vec3>, faces: Vec<Vec<usize>>) -> Polyhedron {
             }
         })
         .collect();
+    let mut neighbour_start = vec![0; vertices.len() + 1];
+    for [u, v] in &edges {
+        neighbour_start[u + 1] += 1;
+        neighbour_start[v + 1] += 1;
+    }
+    for i in 0..vertices.len() {
+        neighbour_start[i + 1] += neighbour_start[i];
+    }
+    let mut neighbours = vec![0; 2 * edges.len()];
+    let mut filled = neighbour_start.clone();
+    for [u, v] in &edges {
+        neighbours[filled[*u]] = *v;
+        filled[*u] += 1;
+        neighbours[filled[*v]] = *u;
+        filled[*v] += 1;
+    }
     let mut directions: Vec<Vec3> = Vec::new();
     for [u, v] in &edges {
         let d = (vertices[*v] - vertices[*u]).normalize();
@@ -82,6 +98,8 @@ pub(super) fn build(points: Vec<Vec3>, faces: Vec<Vec<usize>>) -> Polyhedron {
         offsets,
         edges,
         arcs,
+        neighbours,
+        neighbour_start,
         directions,
         volume,
         surface_area,
