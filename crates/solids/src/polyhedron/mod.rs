@@ -31,8 +31,8 @@ pub(crate) struct EdgeArc {
 ///
 /// Faces are the hull's planar polygons (coplanar triangles merged), each a
 /// list of vertex indices counter-clockwise seen from outside. The face
-/// normals and offsets, the edges and the edge directions (deduplicated up
-/// to sign) are precomputed so that the overlap test never allocates.
+/// normals and offsets, the edges with their faces' normals and the vertex
+/// graph are precomputed so that the overlap test never allocates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polyhedron {
     vertices: Vec<Vec3>,
@@ -41,9 +41,7 @@ pub struct Polyhedron {
     offsets: Vec<f64>,
     edges: Vec<[usize; 2]>,
     arcs: Vec<EdgeArc>,
-    neighbours: Vec<usize>,
-    neighbour_start: Vec<usize>,
-    directions: Vec<Vec3>,
+    graph: Vec<usize>,
     volume: f64,
     surface_area: f64,
     circumradius: f64,
@@ -117,11 +115,6 @@ impl Polyhedron {
         &self.arcs
     }
 
-    /// The unit edge directions, one per class of parallel edges.
-    pub fn edge_directions(&self) -> &[Vec3] {
-        &self.directions
-    }
-
     /// The enclosed volume.
     pub fn volume(&self) -> f64 {
         self.volume
@@ -171,7 +164,7 @@ impl Polyhedron {
         let mut height = self.vertices[best].dot(n);
         loop {
             let here = best;
-            for &j in &self.neighbours[self.neighbour_start[here]..self.neighbour_start[here + 1]] {
+            for &j in &self.graph[self.graph[here]..self.graph[here + 1]] {
                 let h = self.vertices[j].dot(n);
                 if h > height {
                     height = h;

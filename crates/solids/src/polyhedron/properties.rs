@@ -62,30 +62,7 @@ pub(super) fn build(points: Vec<Vec3>, faces: Vec<Vec<usize>>) -> Polyhedron {
             }
         })
         .collect();
-    let mut neighbour_start = vec![0; vertices.len() + 1];
-    for [u, v] in &edges {
-        neighbour_start[u + 1] += 1;
-        neighbour_start[v + 1] += 1;
-    }
-    for i in 0..vertices.len() {
-        neighbour_start[i + 1] += neighbour_start[i];
-    }
-    let mut neighbours = vec![0; 2 * edges.len()];
-    let mut filled = neighbour_start.clone();
-    for [u, v] in &edges {
-        neighbours[filled[*u]] = *v;
-        filled[*u] += 1;
-        neighbours[filled[*v]] = *u;
-        filled[*v] += 1;
-    }
-    let mut directions: Vec<Vec3> = Vec::new();
-    for [u, v] in &edges {
-        let d = (vertices[*v] - vertices[*u]).normalize();
-        if !directions.iter().any(|e| e.cross(&d).norm() <= 1e-12) {
-            directions.push(d);
-        }
-    }
-
+    let graph = vertex_graph(vertices.len(), &edges);
     let circumradius = vertices.iter().map(|v| v.norm()).fold(0.0, f64::max);
     let inradius = offsets.iter().copied().fold(f64::INFINITY, f64::min);
     let tol = HULL_TOLERANCE * circumradius;
@@ -98,13 +75,34 @@ pub(super) fn build(points: Vec<Vec3>, faces: Vec<Vec<usize>>) -> Polyhedron {
         offsets,
         edges,
         arcs,
-        neighbours,
-        neighbour_start,
-        directions,
+        graph,
         volume,
         surface_area,
         circumradius,
         inradius,
         centrally_symmetric,
     }
+}
+
+/// The vertex graph in one array: entries 0..=n are where each vertex's
+/// neighbour list starts (n + 1 offsets, the last one the end), followed by
+/// the lists.
+fn vertex_graph(n: usize, edges: &[[usize; 2]]) -> Vec<usize> {
+    let mut graph = vec![0; n + 1 + 2 * edges.len()];
+    for [u, v] in edges {
+        graph[u + 1] += 1;
+        graph[v + 1] += 1;
+    }
+    graph[0] = n + 1;
+    for i in 0..n {
+        graph[i + 1] += graph[i];
+    }
+    let mut filled: Vec<usize> = graph[..n].to_vec();
+    for [u, v] in edges {
+        graph[filled[*u]] = *v;
+        filled[*u] += 1;
+        graph[filled[*v]] = *u;
+        filled[*v] += 1;
+    }
+    graph
 }
