@@ -1,0 +1,193 @@
+//! Whether two solids overlap, and their signed separation.
+//!
+//! One definition: the signed separation δ = max over unit n of
+//! n·d − h_A(n) − h_B(−n) (the distance, or minus the penetration depth),
+//! and two solids **overlap** when δ < −τR, τ = [`CONTACT_TOLERANCE`], R the
+//! larger circumradius. Every path decides by a certificate:
+//!
+//! 1. circumspheres apart → apart; inspheres overlapping by more than τR →
+//!    overlap;
+//! 2. spheres and spherocylinders: the distance between centres or axis
+//!    segments, in closed form;
+//! 3. polyhedra: GJK on vertex supports, ended by a certificate (an axis
+//!    with s(n) ≥ −τR, or a tetrahedron of the Minkowski difference holding
+//!    a ball of radius τR), grown by EPA when the tetrahedron holds the
+//!    origin too near a face; undecided, the separating-axis test over face
+//!    normals and the edge × edge axes of the Minkowski difference's facets,
+//!    which gives δ exactly when it is ≤ 0;
+//! 4. ellipsoids: the Perram–Wertheim contact function;
+//! 5. every other pair (superballs, mixed): GJK as in 3, undecided, an
+//!    ascent of s(n) for an apart certificate, else overlap.
+//!
+//! **Tangency band.** Every separation value is a lower bound of δ up to
+//! rounding (a few hundred ulps of the size), and *apart* is said only on
+//! one that is ≥ −τR: so a pair with δ < −τR − 1e-13·R is never called
+//! apart. The other way the test is conservative: it may call overlapping a
+//! pair with −τR ≤ δ < β. For spheres, spherocylinders and ellipsoids
+//! β ≤ 0; for polyhedra β is rounding (≈ 1e-13 R) except for edge pairs
+//! within about 1e-8 rad of parallel (see `sat`); for the other curved pairs β is what
+//! the ascent leaves, below 1·τR on the oracle's near-tangent poses. The
+//! band stated and tested is −τR ≤ δ < τR: outside it the answer is exact.
+
+mod ascent;
+mod ellipsoids;
+mod epa;
+mod gjk;
+mod round;
+mod sat;
+mod simplex;
+mod support;
+
+pub use densest_shapes::CONTACT_TOLERANCE;
+
+use gjk::Verdict;
+use support::Placed;
+
+use crate::{Pose, Solid, Vec3};
+
+/// The signed separation of two solids, its direction and witness points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Separation {
+    /// The distance between the solids, or minus their penetration depth.
+    pub distance: f64,
+    /// The unit direction, in A's frame from A towards B, along which the
+    /// distance is attained: moving B by −distance along it makes them touch.
+    pub normal: Vec3,
+    /// A's point farthest along `normal` (A's frame).
+    pub on_a: Vec3,
+    /// B's point farthest along −`normal` (A's frame).
+    pub on_b: Vec3,
+}
+
+impl Separation {
+    /// The gradient of the distance in B's pose, by the envelope theorem:
+    /// (∂/∂ translation, ∂/∂ rotation vector about B's centre `b_centre`),
+    /// in A's frame. With support faces (polyhedra) it is one subgradient.
+    /// A's gradient is the negative of B's taken about A's centre (the
+    /// origin): (−normal, −on_a × normal).
+    pub fn gradient_in_b(&self, b_centre: &Vec3) -> (Vec3, Vec3) {
+        (self.normal, (self.on_b - b_centre).cross(&self.normal))
+    }
+}
+
+/// Whether `a` and `b` (placed in `a`'s frame by `b_in_a`) overlap by more
+/// than [`CONTACT_TOLERANCE`] times the larger circumradius.
+///
+/// # Example
+/// ```
+/// use densest_solids::{Platonic, Pose, Solid, Vec3, overlaps};
+/// let cube = Solid::Polyhedron(Platonic::Cube.polyhedron());
+/// let edge = 2.0 / 3f64.sqrt();
+/// let touching = Pose::translation(edge, 0.0, 0.0);
+/// assert!(!overlaps(&cube, &cube, &touching));
+/// assert!(overlaps(&cube, &cube, &Pose::translation(0.99 * edge, 0.0, 0.0)));
+/// ```
+pub fn overlaps(a: &Solid, b: &Solid, b_in_a: &Pose) -> bool {
+    let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
+    overlaps_within(a, b, b_in_a, tol)
+}
+
+/// Whether the signed separation is below −`tol` (an absolute length).
+pub fn overlaps_within(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64) -> bool {
+    let d = b_in_a.translation.vector;
+    let reach = a.circumradius() + b.circumradius();
+    let distance_squared = d.norm_squared();
+    if distance_squared >= reach * reach {
+        return false;
+    }
+    let core = a.inradius() + b.inradius() - tol;
+    if core > 0.0 && distance_squared < core * core * (1.0 - 1e-12) {
+        return true;
+    }
+    if let (Some(ra), Some(rb)) = (as_round(a), as_round(b)) {
+        return round_separation(ra, rb, b_in_a).distance < -tol;
+    }
+    match (a, b) {
+        (Solid::Ellipsoid(ea), Solid::Ellipsoid(eb)) => {
+            let rotation = b_in_a.rotation.to_rotation_matrix().into_inner();
+            let needed = (1.0 - tol / reach).powi(2);
+            ellipsoids::contact_function(ea, eb, &rotation, &d, needed) < needed
+        }
+        (Solid::Polyhedron(pa), Solid::Polyhedron(pb)) => {
+            let pair = Placed::new(a, b, b_in_a);
+            match gjk::decide(&pair, tol) {
+                Verdict::Apart(_) => false,
+                Verdict::Overlap => true,
+                Verdict::Undecided(_) => sat::max_separation(pa, pb, &pair.rotation, &d, -tol).0 < -tol,
+            }
+        }
+        (
+            Solid::Polyhedron(_)
+            | Solid::Sphere(_)
+            | Solid::Spherocylinder(_)
+            | Solid::Ellipsoid(_)
+            | Solid::Superball(_),
+            _,
+        ) => {
+            let pair = Placed::new(a, b, b_in_a);
+            match gjk::decide(&pair, tol) {
+                Verdict::Apart(_) => false,
+                Verdict::Overlap => true,
+                Verdict::Undecided(n) => {
+                    let enough = -tol + pair.rounding();
+                    ascent::ascend(&pair, n, enough).0 < enough
+                }
+            }
+        }
+    }
+}
+
+/// The signed separation δ of `a` and `b` (placed in `a`'s frame by
+/// `b_in_a`) and its direction, for the polish.
+///
+/// Exact (to rounding) for spheres and spherocylinders, for polyhedra
+/// (the separating-axis test when they meet, GJK's distance when not), and
+/// for every pair that does not meet; for curved bodies that meet, the
+/// ascent's local maximum of s(n) from the centre line, which is −(the
+/// penetration depth) near contact.
+pub fn separation(a: &Solid, b: &Solid, b_in_a: &Pose) -> Separation {
+    if let (Some(ra), Some(rb)) = (as_round(a), as_round(b)) {
+        return round_separation(ra, rb, b_in_a);
+    }
+    let pair = Placed::new(a, b, b_in_a);
+    if let Some((distance, normal)) = gjk::distance(&pair, 1e-14) {
+        return witnessed(&pair, distance, normal);
+    }
+    let (distance, normal) = match (a, b) {
+        (Solid::Polyhedron(pa), Solid::Polyhedron(pb)) => {
+            sat::max_separation(pa, pb, &pair.rotation, &pair.offset, f64::INFINITY)
+        }
+        _ => {
+            let d = pair.offset;
+            let start = if d.norm_squared() > 0.0 { d.normalize() } else { Vec3::z() };
+            ascent::ascend(&pair, start, f64::INFINITY)
+        }
+    };
+    witnessed(&pair, distance, normal)
+}
+
+/// The separation with the support points along its normal.
+fn witnessed(pair: &Placed, distance: f64, normal: Vec3) -> Separation {
+    let on_a = pair.a.support_point(&normal);
+    let on_b = pair.offset + pair.rotation * pair.b.support_point(&pair.rotation.tr_mul(&-normal));
+    Separation { distance, normal, on_a, on_b }
+}
+
+/// A sphere or spherocylinder as (radius, half length of its axis along z).
+fn as_round(s: &Solid) -> Option<(f64, f64)> {
+    match s {
+        Solid::Sphere(ball) => Some((ball.radius, 0.0)),
+        Solid::Spherocylinder(capsule) => Some((capsule.radius, capsule.half_length)),
+        Solid::Polyhedron(_) | Solid::Ellipsoid(_) | Solid::Superball(_) => None,
+    }
+}
+
+/// Spheres and spherocylinders, each as (radius, half length): the distance
+/// between their axis segments minus the radii.
+fn round_separation((ra, ha): (f64, f64), (rb, hb): (f64, f64), b_in_a: &Pose) -> Separation {
+    let d = b_in_a.translation.vector;
+    let axis_b = b_in_a.rotation * Vec3::z();
+    let (qa, qb) = round::nearest_on_segments(Vec3::zeros(), Vec3::z(), ha, d, axis_b, hb);
+    let (distance, normal) = round::balls(qa, ra, qb, rb);
+    Separation { distance, normal, on_a: qa + ra * normal, on_b: qb - rb * normal }
+}
