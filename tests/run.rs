@@ -414,10 +414,10 @@ fn verify_refuses_edges_that_are_not_the_named_family() {
 }
 
 #[test]
-fn verify_accepts_a_touching_pair_a_million_circumradii_from_the_origin() {
+fn verify_refuses_a_touching_pair_a_million_circumradii_from_the_origin() {
     // The record's two particles touch; in a cell 1e6 across, shifted far
     // out, their coordinates round by ~1e-10 circumradii, far more than the
-    // touching tolerance near the origin.
+    // touching tolerance: f64 cannot decide the overlap, and verify says so.
     for (k, shift) in [(4.0e5, 3.0e5), (7.3e5, 1.1e5), (2.9e5, 6.7e5), (9.1e5, 8.3e5)].iter().enumerate() {
         let file = edited_pentagon(
             |v| {
@@ -437,9 +437,9 @@ fn verify_accepts_a_touching_pair_a_million_circumradii_from_the_origin() {
             &format!("far_out_{k}.json"),
         );
         let out = densest(&["verify", file.to_str().unwrap()]);
-        let stdout = String::from_utf8_lossy(&out.stdout);
-        assert!(out.status.success(), "{stdout}");
-        assert!(stdout.contains("contacts            1 "), "{stdout}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains("so overlap cannot be decided"), "{stderr}");
     }
 }
 
@@ -500,7 +500,8 @@ fn an_overlapping_start_packing_is_refused_before_the_search() {
         densest(&["run", file.to_str().unwrap(), "--seeds", "1", "--out", "target/test-out/overlap-out"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("overlapping_start.json: particles of the start packing overlap"), "{stderr}");
+    assert!(stderr.contains("overlapping_start.json: density"), "{stderr}");
+    assert!(stderr.contains("above 1, so the particles overlap"), "{stderr}");
     assert!(!stderr.contains("internal error"), "{stderr}");
 }
 

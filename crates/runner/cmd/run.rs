@@ -12,12 +12,13 @@
 
 use crate::basis_sizes::{self, SizeBest, best_overall, size_bests};
 use crate::gsd_export::{self, Trajectory, TrajectoryFrame};
+use crate::input::numbers::parse_sizes;
 use crate::input::packing_file::PackingJson;
 use crate::input::run_file::{RunPlan, load_start, plan, settings_json, start_particles};
 use crate::output::{self, write_packing};
 use crate::reference;
 use crate::seeds::{self, AscTask, Bar, SeedResult};
-use anyhow::{Result, bail};
+use anyhow::{Result, anyhow, bail};
 use clap::Args;
 use densest_asc::{Control, Neighbourhood, Observer, Packing, Phase, Progress, Structure, supercell_starts};
 use std::path::PathBuf;
@@ -46,8 +47,9 @@ pub struct RunArgs {
     #[arg(long)]
     json: bool,
     /// Start every seed from this packing (JSON or a GSD frame) instead of
-    /// the file's start; its particle count is the basis size unless
-    /// `--basis` gives one.
+    /// the file's start; it must be a packing of the run's shape. Its
+    /// particle count is the basis size; `--basis` may give one multiple of
+    /// it instead, searched alone from the start repeated as a supercell.
     #[arg(long, value_name = "PACKING")]
     start: Option<PathBuf>,
     /// Also write the best packing as a GSD file (HOOMD schema).
@@ -68,19 +70,23 @@ pub struct RunArgs {
 
 /// Runs `densest run`.
 pub fn run(args: RunArgs) -> Result<ExitCode> {
-    let mut plan = plan(&args.file, &args.sets, args.basis.as_deref(), args.seeds)?;
+    // With --start, --basis is one size, taken as it is (no divisors).
+    let basis = if args.start.is_some() { None } else { args.basis.as_deref() };
+    let mut plan = plan(&args.file, &args.sets, basis, args.seeds)?;
     if let Some(path) = &args.start {
         plan.start = Some(path.clone());
-        if args.basis.is_none() {
-            plan.basis = start_particles(path)?;
-            plan.sizes = vec![plan.basis];
-        } else if plan.sizes.len() > 1 {
-            bail!(
-                "--start fixes the basis size, but --basis gives {} sizes ({:?})",
-                plan.sizes.len(),
-                plan.sizes
-            );
-        }
+        let sizes =
+            args.basis.as_deref().map(parse_sizes).transpose().map_err(|e| anyhow!("--basis: {e}"))?;
+        plan.basis = match sizes.as_deref() {
+            None => start_particles(path)?,
+            Some(&[n]) => n,
+            Some(sizes) => bail!(
+                "--start fixes the basis size: --basis takes one size with it (the start's particle count or a \
+                 multiple of it), not {} ({sizes:?})",
+                sizes.len()
+            ),
+        };
+        plan.sizes = vec![plan.basis];
     }
     if args.no_fine_tune {
         plan.schedule.fine_tune = None;

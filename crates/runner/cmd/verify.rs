@@ -3,12 +3,21 @@
 //! gap between the pairs that do not touch, and says what the packing is
 //! (its structure, recomputed; a stored one that differs is pointed out).
 //! A file naming a shape family must carry that family's edges.
+//!
+//! Overlap is decided at [`CONTACT_TOLERANCE`] of the circumradius, the
+//! tolerance of `densest overlap` and of the re-checks of `densest run`
+//! (the search itself keeps half of it, so that its packings re-check
+//! after the rounding of writing and reading them); a packing whose
+//! coordinates are too large for that is refused ([`check_decidable`]).
 
-use crate::input::packing_file::{ShapeJson, StructureJson, read};
+mod pairs;
+
+use crate::input::packing_file::{
+    EdgeDifference, ShapeJson, StructureJson, check_decidable, edge_difference, read,
+};
 use crate::input::shape_file::parse_shape;
 use anyhow::Result;
 use clap::Args;
-use densest_asc::Neighbourhood;
 use densest_shapes::{CONTACT_TOLERANCE, Shape, gap, overlaps_within};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -23,17 +32,16 @@ pub struct VerifyArgs {
     json: bool,
 }
 
-/// Touching tolerance of the re-check, relative to the circumradius: the
-/// search keeps every contact within [`CONTACT_TOLERANCE`]; positions read
-/// back from a file differ from the search's by rounding (~1e-16), which can
-/// move a contact left exactly at that tolerance just past it, so the
-/// re-check allows twice as much.
-pub const VERIFY_TOLERANCE: f64 = 2.0 * CONTACT_TOLERANCE;
-
 /// Pairs whose boundaries come within this fraction of the circumradius are
 /// counted as contacts: far above the ~1e-12 to which the polishing stage
 /// closes contacts, far below any gap a packing leaves open on purpose.
 pub const CONTACT_GAP: f64 = 1e-9;
+
+/// Most particles per cell whose structure `verify` computes: its symmetry
+/// search grows as N³ and its certificate's linear program about as N^2.5
+/// (5 s at N = 200). Larger packings are checked for overlaps, φ, contacts
+/// and gaps, and their structure is reported as not computed.
+pub const MAX_STRUCTURE_BASIS: usize = 100;
 
 /// What a verification found.
 #[derive(Debug, Clone, Copy)]
@@ -47,23 +55,8 @@ pub struct Verdict {
     /// Pairs in contact: boundaries within [`CONTACT_GAP`] circumradii.
     pub contacts: usize,
     /// Smallest boundary-to-boundary distance between the other pairs
-    /// (infinite when every pair within reach touches).
+    /// (infinite when no other pair is within reach).
     pub min_gap: f64,
-}
-
-/// The touching tolerance for a packing whose coordinates reach `extent`
-/// (largest lattice or position coordinate): [`VERIFY_TOLERANCE`], or more
-/// where the rounding of such coordinates (a few units in their last
-/// place) is larger relative to the circumradius, as in a cell a million
-/// circumradii across.
-fn touching_tolerance(extent: f64, circumradius: f64) -> f64 {
-    VERIFY_TOLERANCE.max(8.0 * f64::EPSILON * extent / circumradius)
-}
-
-/// Largest absolute coordinate of the lattice vectors and the particles.
-fn extent(packing: &densest_asc::Packing) -> f64 {
-    let lattice = packing.lattice.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    (0..packing.len()).map(|i| packing.position(i)).fold(lattice, |m, c| m.max(c.x.abs()).max(c.y.abs()))
 }
 
 /// Why the file's edges are not those its family and parameters build, or
@@ -79,6 +72,7 @@ fn family_mismatch(stated: &ShapeJson, shape: &Shape, name: &str) -> Option<Stri
         // parameter reads an integer as a number.
         match v.as_f64() {
             Some(x) if x.fract() == 0.0 && x.abs() < 1e15 => table.insert(k.clone(), (x as i64).into()),
+            Some(_) if k == "sides" => return Some(format!("shape.params.sides = {v}: not a whole number")),
             Some(x) => table.insert(k.clone(), x.into()),
             None => return Some(format!("shape parameter {k} = {v} is not a number")),
         };
@@ -88,28 +82,15 @@ fn family_mismatch(stated: &ShapeJson, shape: &Shape, name: &str) -> Option<Stri
         Ok(loaded) => loaded.shape,
         Err(e) => return Some(format!("family {} with these parameters: {e:#}", stated.family)),
     };
-    let (a, b): (Vec<_>, Vec<_>) = (shape.edges().collect(), family.edges().collect());
-    if a.len() != b.len() {
-        return Some(format!("{} edges, but family {} has {}", a.len(), stated.family, b.len()));
+    match edge_difference(shape, &family)? {
+        EdgeDifference::Count(a, b) => Some(format!("{a} edges, but family {} has {b}", stated.family)),
+        EdgeDifference::Edge(k) => Some(format!("edge {k} differs from family {}'s", stated.family)),
     }
-    let tol = 1e-9 * family.circumradius();
-    let near = |p: densest_shapes::Vec2, q: densest_shapes::Vec2| (p - q).norm() <= tol;
-    for (k, (e, f)) in a.iter().zip(&b).enumerate() {
-        let same = near(e.from(), f.from())
-            && near(e.to(), f.to())
-            && (e.length() - f.length()).abs() <= tol
-            && near(e.first_moment_term(), f.first_moment_term());
-        if !same {
-            return Some(format!("edge {k} differs from family {}'s", stated.family));
-        }
-    }
-    None
 }
 
-/// Checks every pair of particles and images within reach.
+/// Checks every pair of particles and images within reach at
+/// [`CONTACT_TOLERANCE`] ([`pairs::for_each_pair`]).
 pub fn verify(shape: &densest_shapes::Shape, packing: &densest_asc::Packing) -> Verdict {
-    let near = Neighbourhood::new(packing, shape.circumradius());
-    let tolerance = touching_tolerance(extent(packing), shape.circumradius());
     let mut v = Verdict {
         phi: packing.density(shape.area()),
         overlapping_pairs: 0,
@@ -118,9 +99,9 @@ pub fn verify(shape: &densest_shapes::Shape, packing: &densest_asc::Packing) -> 
         min_gap: f64::INFINITY,
     };
     let contact_gap = CONTACT_GAP * shape.circumradius();
-    near.for_each_pair(|_, _, pose| {
+    pairs::for_each_pair(packing, shape.circumradius(), |pose| {
         v.pairs_checked += 1;
-        if overlaps_within(shape, shape, &pose, tolerance) {
+        if overlaps_within(shape, shape, &pose, CONTACT_TOLERANCE) {
             v.overlapping_pairs += 1;
         } else {
             let g = gap(shape, shape, &pose);
@@ -140,13 +121,14 @@ pub fn run(args: VerifyArgs) -> Result<ExitCode> {
     let name = args.file.display().to_string();
     let file = read(&args.file)?;
     let (shape, packing) = file.to_packing(&name)?;
+    check_decidable(&name, &shape, &packing)?;
     let v = verify(&shape, &packing);
     let phi_ok = (v.phi - file.phi).abs() <= 1e-12 * v.phi.max(1.0);
     let area_ok = (shape.area() - file.shape.area).abs() <= 1e-12 * shape.area();
     let mismatch = family_mismatch(&file.shape, &shape, &name);
     let ok = v.overlapping_pairs == 0 && phi_ok && area_ok && mismatch.is_none();
-    let s = StructureJson::of(&shape, &packing);
-    let stored_differs = file.structure.as_ref().is_some_and(|stored| {
+    let structure = (packing.len() <= MAX_STRUCTURE_BASIS).then(|| StructureJson::of(&shape, &packing));
+    let stored_differs = file.structure.as_ref().zip(structure.as_ref()).is_some_and(|(stored, s)| {
         (stored.primitive_basis, &stored.group, stored.certified)
             != (s.primitive_basis, &s.group, s.certified)
     });
@@ -156,7 +138,7 @@ pub fn run(args: VerifyArgs) -> Result<ExitCode> {
             "pairs_checked": v.pairs_checked, "contacts": v.contacts, "min_gap": if v.min_gap.is_finite() { Some(v.min_gap) } else { None },
             "area": shape.area(), "area_stated": file.shape.area, "basis": packing.len(),
             "family_mismatch": mismatch,
-            "structure": s, "structure_stated": file.structure,
+            "structure": structure, "structure_stated": file.structure,
         });
         println!("{}", serde_json::to_string(&out)?);
     } else {
@@ -177,20 +159,21 @@ pub fn run(args: VerifyArgs) -> Result<ExitCode> {
         println!("  contacts            {} (boundaries within {CONTACT_GAP:e} circumradii)", v.contacts);
         if v.min_gap.is_finite() {
             println!("  smallest other gap  {:.3e}", v.min_gap);
+        } else if v.pairs_checked == 0 {
+            println!("  smallest other gap  none (no pair within reach)");
+        } else if v.contacts == 0 {
+            println!("  smallest other gap  none (every pair within reach overlaps)");
+        } else if v.overlapping_pairs > 0 {
+            println!("  smallest other gap  none (every pair within reach overlaps or touches)");
         } else {
             println!("  smallest other gap  none (every pair within reach touches)");
         }
-        println!("  primitive basis     {}", s.primitive_basis);
-        println!("  plane group         {}", s.group);
-        println!(
-            "  centrally symmetric basis {}, particle {}",
-            yes(s.centrally_symmetric_basis),
-            yes(s.centrally_symmetric_particle)
-        );
-        println!("  convex particle     {}", yes(s.convex));
-        println!("  contacts/particle   {:.3}, rattlers {}", s.contacts_per_particle, s.rattlers);
-        let residual = s.residual.map_or("not solved".to_string(), |r| format!("{r:.3e}"));
-        println!("  certified jammed    {} (first-order residual {residual})", yes(s.certified));
+        match &structure {
+            Some(s) => print_structure(s),
+            None => println!(
+                "  structure           not computed (more than {MAX_STRUCTURE_BASIS} particles per cell)"
+            ),
+        }
         if stored_differs {
             println!(
                 "  (the structure stored in the file differs: it was found with other tolerances or another version)"
@@ -199,6 +182,21 @@ pub fn run(args: VerifyArgs) -> Result<ExitCode> {
         println!("  {}", if ok { "OK" } else { "FAILED" });
     }
     Ok(if ok { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+/// The structure's lines of the report.
+fn print_structure(s: &StructureJson) {
+    println!("  primitive basis     {}", s.primitive_basis);
+    println!("  plane group         {}", s.group);
+    println!(
+        "  centrally symmetric basis {}, particle {}",
+        yes(s.centrally_symmetric_basis),
+        yes(s.centrally_symmetric_particle)
+    );
+    println!("  convex particle     {}", yes(s.convex));
+    println!("  contacts/particle   {:.3}, rattlers {}", s.contacts_per_particle, s.rattlers);
+    let residual = s.residual.map_or("not solved".to_string(), |r| format!("{r:.3e}"));
+    println!("  certified jammed    {} (first-order residual {residual})", yes(s.certified));
 }
 
 /// `yes` or `no`.

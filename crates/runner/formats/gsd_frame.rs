@@ -97,8 +97,17 @@ pub fn float32_frame(f: &GsdFile, frame: u64) -> Result<Float32Frame> {
     if box_[4] != 0.0 || box_[5] != 0.0 {
         bail!("the box is tilted out of the plane (xz or yz is not 0)");
     }
-    let n: Vec<u32> = scalars(f, frame, "particles/N")?;
+    for (k, v) in ["Lx", "Ly", "Lz", "xy", "xz", "yz"].iter().zip(box_) {
+        if !v.is_finite() {
+            bail!("configuration/box: {k} = {v}: not a finite number");
+        }
+    }
+    // HOOMD's schema: a frame without particles/N holds no particle.
+    let n: Vec<u32> = scalars(f, frame, "particles/N").unwrap_or_default();
     let n = n.first().copied().unwrap_or(0) as usize;
+    if n == 0 {
+        bail!("the frame holds no particle (particles/N is 0 or absent)");
+    }
     let position: Vec<[f32; 3]> = arrays(f, frame, "particles/position")?;
     if position.len() != n {
         bail!("particles/position holds {} rows but particles/N is {n}", position.len());
@@ -107,6 +116,22 @@ pub fn float32_frame(f: &GsdFile, frame: u64) -> Result<Float32Frame> {
         arrays(f, frame, "particles/orientation").unwrap_or_else(|_| vec![[1.0, 0.0, 0.0, 0.0]; n]);
     if orientation.len() != n {
         bail!("particles/orientation holds {} rows but particles/N is {n}", orientation.len());
+    }
+    for (i, p) in position.iter().enumerate() {
+        if let Some(v) = p.iter().find(|v| !v.is_finite()) {
+            bail!("particles/position[{i}] = {p:?}: {v} is not a finite number");
+        }
+    }
+    for (i, q) in orientation.iter().enumerate() {
+        let norm2: f32 = q.iter().map(|v| v * v).sum();
+        if !norm2.is_finite() {
+            bail!("particles/orientation[{i}] = {q:?}: not a finite quaternion");
+        }
+        // A turn about z is (cos θ/2, 0, 0, sin θ/2): the angle is read
+        // from w and z, which must not both vanish.
+        if q[0] == 0.0 && q[3] == 0.0 {
+            bail!("particles/orientation[{i}] = {q:?}: no turn about z (w and z are both 0)");
+        }
     }
     Ok(Float32Frame { box_, position, orientation })
 }
@@ -138,12 +163,11 @@ pub fn read(path: &Path) -> Result<GsdPacking> {
         return Ok(GsdPacking::Exact(Box::new(json)));
     }
     let frame32 = float32_frame(&f, frame).with_context(|| format!("{name}: frame {frame}"))?;
-    if frame32.position.is_empty() {
-        bail!("{name}: frame {frame}: the frame holds no particle");
-    }
     let typeid: Vec<u32> = scalars(&f, frame, "particles/typeid").unwrap_or_default();
-    if typeid.iter().any(|&t| t != 0) {
-        bail!("{name}: frame {frame}: more than one particle type (densest packs one shape)");
+    if let Some((i, t)) = typeid.iter().enumerate().find(|&(_, &t)| t != 0) {
+        bail!(
+            "{name}: frame {frame}: particles/typeid[{i}] = {t}: more than one particle type (densest packs one shape)"
+        );
     }
     Ok(GsdPacking::Float32(frame32))
 }

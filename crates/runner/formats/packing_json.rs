@@ -4,7 +4,7 @@
 use crate::formats::shape_file::{EdgeSpec, edge_from_spec, edge_to_spec};
 use anyhow::{Result, anyhow, bail};
 use densest_asc::{Packing, Structure, StructureTolerances, structure};
-use densest_shapes::{Edge, Shape, Vec2};
+use densest_shapes::{CONTACT_TOLERANCE, Edge, Shape, Vec2};
 use nalgebra::Matrix2;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -59,6 +59,36 @@ impl ShapeJson {
         }
         Shape::new(self.family.clone(), boundary, spikes).map_err(|e| anyhow!("{name}: shape.edges: {e}"))
     }
+}
+
+/// How the edges of one shape differ from another's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EdgeDifference {
+    /// The shapes have these many edges (spikes included).
+    Count(usize, usize),
+    /// Edge `k` (in boundary order, then the spikes) differs.
+    Edge(usize),
+}
+
+/// Where the edges of `a` differ from those of `b` by more than 1e-9 of
+/// `b`'s circumradius (ends, length and first moment), or `None` when they
+/// are the same edges in the same order.
+pub fn edge_difference(a: &Shape, b: &Shape) -> Option<EdgeDifference> {
+    let (ea, eb): (Vec<_>, Vec<_>) = (a.edges().collect(), b.edges().collect());
+    if ea.len() != eb.len() {
+        return Some(EdgeDifference::Count(ea.len(), eb.len()));
+    }
+    let tol = 1e-9 * b.circumradius();
+    let near = |p: Vec2, q: Vec2| (p - q).norm() <= tol;
+    ea.iter()
+        .zip(&eb)
+        .position(|(e, f)| {
+            !(near(e.from(), f.from())
+                && near(e.to(), f.to())
+                && (e.length() - f.length()).abs() <= tol
+                && near(e.first_moment_term(), f.first_moment_term()))
+        })
+        .map(EdgeDifference::Edge)
 }
 
 /// What a packing is ([`densest_asc::structure`] with the default
@@ -201,6 +231,11 @@ impl PackingJson {
             bail!("{name}: lattice has a number that is not finite");
         }
         let lattice = Matrix2::new(a[0], b[0], a[1], b[1]);
+        let squares = [a[0] * a[0] + a[1] * a[1], b[0] * b[0] + b[1] * b[1], lattice.determinant()];
+        if squares.iter().any(|x| !x.is_finite()) {
+            let most = a.iter().chain(b.iter()).fold(0.0f64, |m, x| m.max(x.abs()));
+            bail!("{name}: lattice: a number as large as {most:e} makes the cell's area overflow f64");
+        }
         let inv = lattice.try_inverse().filter(|_| lattice.determinant().abs() > 0.0);
         let Some(inv) = inv else { bail!("{name}: lattice vectors are parallel (zero cell area)") };
         if self.particles.is_empty() {
@@ -209,11 +244,17 @@ impl PackingJson {
         if self.particles.len() != self.basis {
             bail!("{name}: basis = {} but {} particles are listed", self.basis, self.particles.len());
         }
+        let phi = self.particles.len() as f64 * shape.area() / lattice.determinant().abs();
+        if phi > 1.0 + MAX_DENSITY_EXCESS {
+            bail!("{name}: {}", DensityAboveOne(phi));
+        }
         let mut frac = Vec::new();
         let mut angle = Vec::new();
         for (i, p) in self.particles.iter().enumerate() {
-            if !(p.x.is_finite() && p.y.is_finite() && p.theta.is_finite()) {
-                bail!("{name}: particles[{i}]: a number is not finite");
+            for (key, v) in [("x", p.x), ("y", p.y), ("theta", p.theta)] {
+                if !v.is_finite() {
+                    bail!("{name}: particles[{i}].{key} = {v}: not a finite number");
+                }
             }
             frac.push(densest_asc::wrap_unit(inv * Vec2::new(p.x, p.y)));
             angle.push(p.theta);
@@ -236,6 +277,62 @@ impl PackingJson {
             );
         }
         Ok((shape, packing))
+    }
+}
+
+/// Rounding of a coordinate read from a file and carried through the
+/// fractional coordinates into a pair's offset, in units in the last place
+/// of the largest coordinate: a few roundings of each end of the offset.
+const ROUNDING_ULPS: f64 = 4.0;
+
+/// The rounding of a pair's offset in a packing whose coordinates reach
+/// `extent` (largest lattice or position coordinate), relative to the
+/// circumradius.
+fn rounding(extent: f64, circumradius: f64) -> f64 {
+    ROUNDING_ULPS * f64::EPSILON * extent / circumradius
+}
+
+/// Largest absolute coordinate of the lattice vectors and the particles.
+fn extent(packing: &Packing) -> f64 {
+    let lattice = packing.lattice.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    (0..packing.len()).map(|i| packing.position(i)).fold(lattice, |m, c| m.max(c.x.abs()).max(c.y.abs()))
+}
+
+/// Refuses a packing whose coordinates are too large for f64 to decide
+/// overlap at [`CONTACT_TOLERANCE`] (`name` names the file): the search keeps its contacts within
+/// half of it, so the re-check holds while the rounding of the file's
+/// coordinates stays below the other half.
+pub fn check_decidable(name: &str, shape: &Shape, packing: &Packing) -> Result<()> {
+    let (extent, radius) = (extent(packing), shape.circumradius());
+    let error = rounding(extent, radius);
+    if error.is_nan() || error > 0.5 * CONTACT_TOLERANCE {
+        let most = 0.5 * CONTACT_TOLERANCE / rounding(1.0, 1.0);
+        bail!(
+            "{name}: coordinates reach {extent:.3e} ({:.3e} circumradii), where f64 rounds a pair's offset by about \
+             {error:.1e} circumradii, more than half the touching tolerance ({CONTACT_TOLERANCE:e} of the \
+             circumradius), so overlap cannot be decided; densest reads coordinates up to {most:.0} circumradii",
+            extent / radius
+        );
+    }
+    Ok(())
+}
+
+/// How far above 1 the density of a packing may be before it is refused
+/// as overlapping without a pair test: the rounding of N × area / |det Λ|.
+pub const MAX_DENSITY_EXCESS: f64 = 1e-12;
+
+/// The reason a density above 1 is refused: the particles would cover more
+/// than the cell, so some must overlap.
+#[derive(Debug, Clone, Copy)]
+pub struct DensityAboveOne(pub f64);
+
+impl std::fmt::Display for DensityAboveOne {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "density (particles × area / cell area) = {:.6}: above 1, so the particles overlap (no pair was tested)",
+            self.0
+        )
     }
 }
 

@@ -6,11 +6,18 @@
 //! error naming the file (or a file it refers to), never a panic, and
 //! within a few seconds.
 //!
+//! GSD start frames (float32, as another program writes them) are fuzzed
+//! the same way: one value of the box, a position or an orientation
+//! replaced by a non-finite, huge, tiny or zero value, or the frame's
+//! particle count, types or orientations changed; each frame must start a
+//! run or be refused by name before any search.
+//!
 //! The number of cases is proptest's (`PROPTEST_CASES`, 256 by default).
 
 use crate::input::{
     Kind, billiards_file, kind_of, packing_file::PackingJson, run_file, shape_file, sweep_file,
 };
+use hoomd_gsd::file_layer::{GsdFile, Mode};
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -208,6 +215,133 @@ proptest! {
             // file and start packing are named relative to its directory).
             let dir = path.parent().expect("a file in a directory").display().to_string();
             prop_assert!(message.contains(&format!("{dir}/")), "{message}\n{text}");
+        }
+    }
+}
+
+/// What a replaced float32 value of a GSD frame becomes.
+const FLOATS: [f32; 10] =
+    [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 0.0, -0.0, 1e30, -1e30, 1e-30, f32::MAX, 0.5];
+
+/// The float32 chunks of a GSD start frame.
+#[derive(Clone)]
+struct Frame {
+    box_: [f32; 6],
+    n: Option<u32>,
+    position: Vec<[f32; 3]>,
+    orientation: Option<Vec<[f32; 4]>>,
+    typeid: Option<Vec<u32>>,
+}
+
+/// The float32 frame of the pentagon record, as `densest convert` writes it.
+fn record_frame(dir: &Path) -> Frame {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = root.join("runs/records/polygons/workspace/sides5_N1-6/best.json");
+    let json = crate::input::packing_file::read(&path).unwrap();
+    let (shape, _) = json.to_packing("record").unwrap();
+    let gsd = dir.join("record.gsd");
+    densest::formats::gsd_export::write(&gsd, &json, &shape).unwrap();
+    let f = GsdFile::open(&gsd, Mode::Read).unwrap();
+    let box_: Vec<f32> = f.iter_scalars(0, "configuration/box").unwrap().collect();
+    Frame {
+        box_: box_.try_into().unwrap(),
+        n: Some(2),
+        position: f.iter_arrays(0, "particles/position").unwrap().collect(),
+        orientation: Some(f.iter_arrays(0, "particles/orientation").unwrap().collect()),
+        typeid: None,
+    }
+}
+
+/// One mutation of a frame: `(kind, which, choice)` picks what to change.
+fn mutate_frame(frame: &mut Frame, (kind, which, choice): (u8, usize, usize)) {
+    let value = FLOATS[choice % FLOATS.len()];
+    match kind {
+        0 => frame.box_[which % 6] = value,
+        1 => {
+            let n = frame.position.len().max(1);
+            if let Some(p) = frame.position.get_mut(which % n) {
+                p[which / n % 3] = value;
+            }
+        }
+        2 => {
+            if let Some(q) = frame.orientation.as_mut() {
+                let n = q.len().max(1);
+                if let Some(q) = q.get_mut(which % n) {
+                    q[which / n % 4] = value;
+                }
+            }
+        }
+        3 => frame.n = [None, Some(0), Some(1), Some(3), Some(u32::MAX)][which % 5],
+        4 => frame.typeid = Some(vec![0, [1, 7, u32::MAX][which % 3]]),
+        5 => frame.orientation = None,
+        _ => {
+            frame.position.truncate(which % 3);
+            if let Some(q) = frame.orientation.as_mut() {
+                q.truncate(which % 3);
+            }
+        }
+    }
+}
+
+/// Writes a frame as a GSD file of one frame.
+fn write_frame(frame: &Frame, path: &Path) {
+    let mut f = GsdFile::create(path, "fuzz", "hoomd", (1, 4)).unwrap();
+    f.write_scalars("configuration/dimensions", [2u8]).unwrap();
+    f.write_scalars("configuration/box", frame.box_).unwrap();
+    if let Some(n) = frame.n {
+        f.write_scalars("particles/N", [n]).unwrap();
+    }
+    if !frame.position.is_empty() {
+        f.write_arrays("particles/position", frame.position.iter().copied()).unwrap();
+    }
+    if let Some(q) = frame.orientation.as_ref().filter(|q| !q.is_empty()) {
+        f.write_arrays("particles/orientation", q.iter().copied()).unwrap();
+    }
+    if let Some(t) = &frame.typeid {
+        f.write_scalars("particles/typeid", t.iter().copied()).unwrap();
+    }
+    f.end_frame().unwrap();
+    f.sync_all().unwrap();
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Mutated GSD start frames start a pentagon run with a finite,
+    /// overlap-free packing, or are refused with a message naming the file,
+    /// never a panic, within [`MAX_TIME`].
+    #[test]
+    fn mutated_gsd_start_frames_are_read_or_refused_by_name(
+        edits in prop::collection::vec((0u8..7, any::<usize>(), any::<usize>()), 1..3),
+    ) {
+        let dir = tempfile::Builder::new().prefix("densest-fuzz-gsd-").tempdir().unwrap();
+        let mut frame = record_frame(dir.path());
+        for edit in edits {
+            mutate_frame(&mut frame, edit);
+        }
+        let path = dir.path().join("start.gsd");
+        write_frame(&frame, &path);
+        let shape = Path::new(env!("CARGO_MANIFEST_DIR")).join("shapes/pentagon.toml");
+        let text = std::fs::read_to_string(&shape).unwrap();
+        let mut plan = run_file::plan_for_shape(&shape, &text, &[]).unwrap();
+        plan.start = Some(path.clone());
+        let t0 = Instant::now();
+        let read = run_file::start_particles(&path).and_then(|n| {
+            plan.basis = n;
+            run_file::load_start(&plan)
+        });
+        prop_assert!(t0.elapsed() < MAX_TIME, "{:?} to read", t0.elapsed());
+        match read {
+            Ok(p) => {
+                let p = p.expect("a start");
+                prop_assert!(p.frac.iter().all(|f| f.x.is_finite() && f.y.is_finite()));
+                prop_assert!(p.angle.iter().all(|a| a.is_finite()));
+                prop_assert!(p.lattice.iter().all(|x| x.is_finite()));
+            }
+            Err(e) => {
+                let message = format!("{e:#}");
+                prop_assert!(message.contains(&path.display().to_string()), "{message}");
+            }
         }
     }
 }

@@ -11,11 +11,15 @@
 
 use crate::input::gsd_frame::{self, GsdPacking};
 use crate::input::numbers::{MAX_BASIS, MAX_SEEDS, parse_sizes};
-use crate::input::packing_file::read as read_packing;
+use crate::input::packing_file::{
+    DensityAboveOne, EdgeDifference, MAX_DENSITY_EXCESS, ShapeJson, check_decidable, edge_difference,
+    read as read_packing,
+};
 use crate::input::shape_file::{LoadedShape, line_of, load_shape, parse_sets, parse_shape};
 use crate::input::{Kind, exists, expect_kind, read_toml};
 use anyhow::{Result, anyhow, bail};
 use densest_asc::{FineTune, Packing, Polish, Schedule, Stage, StartKind, StrainStep};
+use densest_shapes::{CONTACT_TOLERANCE, Shape, overlaps_within};
 use serde::Deserialize;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -381,7 +385,9 @@ pub fn plan(path: &Path, sets: &[String], basis: Option<&str>, seeds: Option<u64
     let (kind, text) = read_toml(path)?;
     let mut plan = plan_from_text(path, kind, &text, &sets)?;
     if let Some(b) = basis {
-        plan.sizes = with_divisors(&parse_sizes(b).map_err(|e| anyhow!("--basis: {e}"))?);
+        let sizes = parse_sizes(b).map_err(|e| anyhow!("--basis: {e}"))?;
+        // A start packing fixes one size: its own or a supercell's.
+        plan.sizes = if plan.start.is_some() { sizes } else { with_divisors(&sizes) };
         plan.basis = plan.sizes[0];
     }
     if let Some(s) = seeds {
@@ -412,40 +418,96 @@ pub fn plan(path: &Path, sets: &[String], basis: Option<&str>, seeds: Option<u64
 
 /// The number of particles of a start packing file (JSON or GSD).
 pub fn start_particles(path: &Path) -> Result<usize> {
-    Ok(read_start(path)?.len())
+    Ok(read_start(path)?.0.len())
 }
 
-/// A start packing file (JSON, or a GSD frame) as a packing.
-fn read_start(path: &Path) -> Result<Packing> {
+/// A start packing file (JSON, or a GSD frame) as a packing, with the shape
+/// it states (a GSD frame another program wrote states none).
+fn read_start(path: &Path) -> Result<(Packing, Option<(ShapeJson, Shape)>)> {
     let name = path.display().to_string();
     // A GSD frame another program wrote holds only float32 values: its
     // positions are the centroids of the run's shape.
-    let float32 = match gsd_frame::is_gsd(path).then(|| gsd_frame::read(path)).transpose()? {
-        Some(GsdPacking::Float32(frame)) => Some(frame.to_packing().map_err(|e| anyhow!("{name}: {e}"))?),
-        _ => None,
-    };
-    Ok(match float32 {
-        Some(p) => p,
-        None => read_packing(path)?.to_packing(&name)?.1,
-    })
+    if let Some(GsdPacking::Float32(frame)) =
+        gsd_frame::is_gsd(path).then(|| gsd_frame::read(path)).transpose()?
+    {
+        return Ok((frame.to_packing().map_err(|e| anyhow!("{name}: {e}"))?, None));
+    }
+    let json = read_packing(path)?;
+    let (shape, packing) = json.to_packing(&name)?;
+    Ok((packing, Some((json.shape, shape))))
 }
 
-/// The plan's given start packing, checked against its basis size.
+/// Refuses a start packing of another shape than the run's.
+fn check_start_shape(name: &str, stated: &ShapeJson, shape: &Shape, run: &LoadedShape) -> Result<()> {
+    let Some(difference) = edge_difference(shape, &run.shape) else { return Ok(()) };
+    let params =
+        |p: &[(String, f64)]| p.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ");
+    let stated_params: Vec<(String, f64)> =
+        stated.params.iter().map(|(k, v)| (k.clone(), v.as_f64().unwrap_or(f64::NAN))).collect();
+    let how = match difference {
+        EdgeDifference::Count(a, b) => format!("{a} edges against the run's {b}"),
+        EdgeDifference::Edge(k) => format!("edge {k} differs"),
+    };
+    bail!(
+        "{name}: shape: the start packing is of family {} ({}), the run packs family {} ({}): {how}; \
+         a start must be a packing of the run's shape",
+        stated.family,
+        params(&stated_params),
+        run.family,
+        params(&run.params)
+    )
+}
+
+/// The plan's given start packing, checked against the run's shape and
+/// repeated as a supercell (the first of [`densest_asc::supercells`]) when
+/// the basis is a multiple of its particle count.
 pub fn load_start(plan: &RunPlan) -> Result<Option<Packing>> {
     let Some(path) = &plan.start else { return Ok(None) };
-    let p = read_start(path)?;
-    if p.len() != plan.basis {
-        bail!("{}: the start packing has {} particles but basis is {}", path.display(), p.len(), plan.basis);
-    }
+    let name = path.display().to_string();
+    let (p, stated) = read_start(path)?;
     let shape = &plan.shape.shape;
-    if densest_asc::Neighbourhood::new(&p, shape.circumradius()).any_overlap(shape) {
+    if let Some((json, own)) = &stated {
+        check_start_shape(&name, json, own, &plan.shape)?;
+    }
+    let phi = p.density(shape.area());
+    if phi > 1.0 + MAX_DENSITY_EXCESS {
+        bail!("{name}: {} ({})", DensityAboveOne(phi), shape.label());
+    }
+    check_decidable(&name, shape, &p)?;
+    let p = if p.len() == plan.basis {
+        p
+    } else if plan.basis.is_multiple_of(p.len()) {
+        densest_asc::supercells(&p, plan.basis / p.len()).swap_remove(0)
+    } else {
         bail!(
-            "{}: particles of the start packing overlap ({}); a search starts from a packing without overlaps",
-            path.display(),
+            "{name}: the start packing has {} particles but basis is {}, not a multiple of it \
+             (a start fills a larger basis as a supercell)",
+            p.len(),
+            plan.basis
+        );
+    };
+    if let Some((i, j)) = overlapping_pair(shape, &p) {
+        let which =
+            if i == j { format!("particle {i} and its own image") } else { format!("particles {i} and {j}") };
+        bail!(
+            "{name}: particles of the start packing overlap ({}): {which}; a search starts from a packing \
+             without overlaps",
             shape.label()
         );
     }
     Ok(Some(p))
+}
+
+/// The first pair of particles (a particle and its own image: `i == j`)
+/// that overlap, at [`CONTACT_TOLERANCE`].
+fn overlapping_pair(shape: &Shape, p: &Packing) -> Option<(usize, usize)> {
+    let mut found = None;
+    densest_asc::Neighbourhood::new(p, shape.circumradius()).for_each_pair(|i, j, pose| {
+        if found.is_none() && overlaps_within(shape, shape, &pose, CONTACT_TOLERANCE) {
+            found = Some((i, j));
+        }
+    });
+    found
 }
 
 /// Every number of a schedule, as JSON. The structs are taken apart field
