@@ -1,5 +1,8 @@
 //! Starting arrangements for the paper's frustration experiments.
 
+use std::f64::consts::PI;
+
+use crate::cells::{CellGrid, SEARCH_CELLS_PER_AXIS};
 use crate::container::{Container, SQRT3};
 
 /// `rows` rows of `per_row` centres, alternate rows shifted by half a
@@ -50,11 +53,19 @@ pub fn hexagon_lattice(k: usize) -> Vec<[f64; 2]> {
 }
 
 /// Largest base radius `R` at which disks of sizes `s` at `pos` fit without
-/// overlap in the container (brute force over pairs).
+/// overlap in the container.
+///
+/// The pairs are those of a cell grid cut at twice the largest radius the
+/// container's area allows: a pair farther apart than the cut cannot bind
+/// once some pair or wall within it binds below half the cut, which is
+/// checked; otherwise the cut doubles. Linear in the number of disks; each
+/// pair's distance is its minimum image, so the result is the minimum over
+/// all pairs, bit for bit.
 pub(crate) fn max_radius(container: &Container, pos: &[[f64; 2]], s: &[f64]) -> f64 {
     let frame = container.frame();
     let walls = container.walls();
-    let mut r = container.inradius() / s.iter().cloned().fold(1.0, f64::max);
+    let s_max = s.iter().cloned().fold(1.0, f64::max);
+    let mut r = container.inradius() / s_max;
     for (i, p) in pos.iter().enumerate() {
         for w in &walls {
             r = r.min((w.normal[0] * p[0] + w.normal[1] * p[1] - w.offset) / s[i]);
@@ -62,13 +73,36 @@ pub(crate) fn max_radius(container: &Container, pos: &[[f64; 2]], s: &[f64]) -> 
         if let Some(rc) = container.circle_radius() {
             r = r.min((rc - (p[0] * p[0] + p[1] * p[1]).sqrt()) / s[i]);
         }
-        for j in 0..i {
-            let d = frame.min_image([pos[j][0] - p[0], pos[j][1] - p[1]]);
-            r = r.min((d[0] * d[0] + d[1] * d[1]).sqrt() / (s[i] + s[j]));
-        }
     }
-    r
+    let sum_s2: f64 = s.iter().map(|x| x * x).sum();
+    let bound = (container.area() / (PI * sum_s2)).sqrt().min(container.inradius() / s_max);
+    let mut cutoff = 2.0 * s_max * bound * CUT_SLACK;
+    loop {
+        let grid = CellGrid::new(frame, cutoff, SEARCH_CELLS_PER_AXIS);
+        let (cells, members) = grid.members(pos);
+        let mut found = r;
+        for (i, p) in pos.iter().enumerate() {
+            grid.around(cells[i] as usize, |cell, _| {
+                for &j in members.get(cell).iter().filter(|&&j| (j as usize) < i) {
+                    let j = j as usize;
+                    let d = frame.min_image([pos[j][0] - p[0], pos[j][1] - p[1]]);
+                    found = found.min((d[0] * d[0] + d[1] * d[1]).sqrt() / (s[i] + s[j]));
+                }
+            });
+        }
+        // Pairs left out are at least `cutoff` apart; with fewer than
+        // three cells along each direction, none is left out.
+        let all_pairs = grid.dims().iter().all(|&m| m < 3);
+        if all_pairs || 2.0 * s_max * found * CUT_SLACK <= cutoff {
+            return found;
+        }
+        cutoff *= 2.0;
+    }
 }
+
+/// Margin of the pair cut of [`max_radius`] over the distances it must
+/// reach, for the round-off of cell numbers and distances.
+const CUT_SLACK: f64 = 1.0 + 1e-6;
 
 /// A point at the middle of the container.
 pub(crate) fn centre(c: &Container) -> [f64; 2] {
@@ -100,6 +134,65 @@ mod tests {
             if k > 1 {
                 assert!((dmin - 1.0 / k as f64).abs() < 1e-12, "k = {k}: {dmin}");
             }
+        }
+    }
+
+    /// The minimum over every pair and wall, as `max_radius` was before it
+    /// took its pairs from a cell grid.
+    fn max_radius_brute_force(container: &Container, pos: &[[f64; 2]], s: &[f64]) -> f64 {
+        let frame = container.frame();
+        let mut r = container.inradius() / s.iter().cloned().fold(1.0, f64::max);
+        for (i, p) in pos.iter().enumerate() {
+            for w in &container.walls() {
+                r = r.min((w.normal[0] * p[0] + w.normal[1] * p[1] - w.offset) / s[i]);
+            }
+            if let Some(rc) = container.circle_radius() {
+                r = r.min((rc - (p[0] * p[0] + p[1] * p[1]).sqrt()) / s[i]);
+            }
+            for j in 0..i {
+                let d = frame.min_image([pos[j][0] - p[0], pos[j][1] - p[1]]);
+                r = r.min((d[0] * d[0] + d[1] * d[1]).sqrt() / (s[i] + s[j]));
+            }
+        }
+        r
+    }
+
+    #[test]
+    fn max_radius_from_the_cell_grid_is_the_minimum_over_all_pairs_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let containers = [
+            Container::Torus { aspect: 1.0 },
+            Container::Torus { aspect: 0.3 },
+            Container::Strip { aspect: 0.5 },
+            Container::Hexagon,
+            Container::Square,
+            Container::Circle,
+            Container::Triangle,
+        ];
+        for c in containers {
+            for n in [1usize, 2, 7, 300] {
+                let mut pos = Vec::new();
+                while pos.len() < n {
+                    if let Some(p) = c.sample(rng.random::<f64>(), rng.random::<f64>()) {
+                        pos.push(c.frame().wrap(p));
+                    }
+                }
+                // Equal disks, one enlarged, and a hexagonal arrangement
+                // (many pairs at the same distance).
+                let mut sizes = vec![1.0; n];
+                assert_eq!(max_radius(&c, &pos, &sizes), max_radius_brute_force(&c, &pos, &sizes), "{c} {n}");
+                sizes[0] = 4.0;
+                assert_eq!(max_radius(&c, &pos, &sizes), max_radius_brute_force(&c, &pos, &sizes), "{c} {n}");
+            }
+        }
+        for (c, pos) in [
+            (Container::Torus { aspect: 1.0 }, hex_rows(&Container::Torus { aspect: 1.0 }, 20, 17)),
+            (Container::Square, hex_rows(&Container::Square, 9, 10)),
+            (Container::Hexagon, hexagon_lattice(6)),
+        ] {
+            let sizes = vec![1.0; pos.len()];
+            assert_eq!(max_radius(&c, &pos, &sizes), max_radius_brute_force(&c, &pos, &sizes), "{c}");
         }
     }
 

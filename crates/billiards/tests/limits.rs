@@ -107,3 +107,20 @@ fn too_many_disks_are_refused_before_anything_is_allocated() {
     assert_eq!(refused(Simulation::new(&params, &mut rng()).unwrap_err()), "n");
     assert!(start.elapsed().as_secs_f64() < 1.0);
 }
+
+#[test]
+fn a_given_start_of_300_000_disks_is_set_up_in_linear_time() {
+    // Regression: the starting radius of given centres was the minimum over
+    // all pairs, about 142 s for 100,000 disks (hours for this many); from
+    // the cell grid it is a second or two. The bound is far from both.
+    let container = Container::Torus { aspect: 1.0 };
+    let positions = densest_billiards::start::hex_rows(&container, 500, 600);
+    let params =
+        Params { start: Start::Positions { positions, shrink: 0.9 }, ..Params::new(container, 300_000) };
+    let start = std::time::Instant::now();
+    let mut sim = Simulation::new(&params, &mut rng()).unwrap();
+    sim.step(1).unwrap();
+    assert_eq!(sim.collisions(), 1);
+    let elapsed = start.elapsed().as_secs_f64();
+    assert!(elapsed < 60.0, "set-up and first collision took {elapsed:.1} s");
+}
