@@ -240,3 +240,21 @@ fn default_search_reports_its_confidence() {
         assert_eq!(seed_best, r["phi"].as_f64().unwrap());
     }
 }
+
+#[test]
+fn one_disk_filling_the_circle_is_certified_and_small_hard_wall_cases_still_are() {
+    // Regression: the disk that fills the circle (φ = 1) touches the wall
+    // all round; its one linearised contact had no direction (its centre is
+    // the circle's), so the LP found a "motion that grows the disks" and
+    // the disk was counted a rattler.
+    let v = json(&["billiards", "--container", "circle", "--n", "1", "--seeds", "2", "--json"]);
+    assert!((v["best"]["phi"].as_f64().unwrap() - 1.0).abs() < 1e-12, "{}", v["best"]["phi"]);
+    assert_eq!(v["confidence"]["certified"], true, "{}", v["confidence"]);
+    assert_eq!(v["best"]["rattlers"], 0);
+    for container in ["circle", "square", "triangle"] {
+        for n in ["2", "3"] {
+            let v = json(&["billiards", "--container", container, "--n", n, "--seeds", "2", "--json"]);
+            assert_eq!(v["confidence"]["certified"], true, "{container} {n}: {}", v["confidence"]);
+        }
+    }
+}

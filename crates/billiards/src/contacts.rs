@@ -97,6 +97,30 @@ impl<'a> Geometry<'a> {
         self.eval(c, pos, r).0 / (self.scale(c) * r)
     }
 
+    /// The directions in which contact `c` holds disk `c.i` at base radius
+    /// `r`, as gradients of its gap for `x_i` (see [`Geometry::eval`]): the
+    /// one gradient, except for a disk touching the circular wall all round
+    /// (its centre so near the circle's that the gap on its far side is
+    /// within `tol` too, as for the one disk that fills the circle), which
+    /// the wall holds in every direction: three at 120°, enough for a
+    /// first-order certificate and for the rattler test.
+    pub fn holding_directions(&self, c: &Contact, pos: &[[f64; 2]], r: f64, tol: f64) -> Vec<[f64; 2]> {
+        let (gap, gi, _) = self.eval(c, pos, r);
+        if let ContactKind::Circle = c.kind {
+            let p = pos[c.i];
+            let far_gap = gap + 2.0 * (p[0] * p[0] + p[1] * p[1]).sqrt();
+            if far_gap <= tol * self.scale(c) * r {
+                return (0..3)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * k as f64 / 3.0;
+                        [a.cos(), a.sin()]
+                    })
+                    .collect();
+            }
+        }
+        vec![gi]
+    }
+
     /// Largest radius at which constraint `c` is not violated.
     pub fn max_r(&self, c: &Contact, pos: &[[f64; 2]]) -> f64 {
         let (g0, _, dr) = self.eval(c, pos, 0.0);
@@ -185,23 +209,27 @@ pub fn analyse(
     let geo = Geometry::new(container, s);
     let near = near_constraints(&geo, pos, r);
     let contacts: Vec<Contact> = near.iter().filter(|c| c.gap <= tol).cloned().collect();
-    let rattlers = rattlers(&geo, pos, &contacts);
+    let rattlers = rattlers(&geo, pos, r, tol, &contacts);
     let min_gap = near.iter().filter(|c| c.gap > tol).map(|c| c.gap).fold(NEAR, f64::min);
     (contacts, rattlers, min_gap)
 }
 
-fn rattlers(geo: &Geometry, pos: &[[f64; 2]], contacts: &[Contact]) -> Vec<usize> {
+fn rattlers(geo: &Geometry, pos: &[[f64; 2]], r: f64, tol: f64, contacts: &[Contact]) -> Vec<usize> {
     let n = pos.len();
     // Direction from each disk to what it touches.
     let mut dirs: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
     for c in contacts {
-        let (_, gi, _) = geo.eval(c, pos, 1.0);
         match c.kind {
             ContactKind::Pair { j, .. } => {
+                let (_, gi, _) = geo.eval(c, pos, r);
                 dirs[c.i].push((j, gi[1].atan2(gi[0])));
                 dirs[j].push((c.i, (-gi[1]).atan2(-gi[0])));
             }
-            _ => dirs[c.i].push((usize::MAX, (-gi[1]).atan2(-gi[0]))),
+            _ => {
+                for gi in geo.holding_directions(c, pos, r, tol) {
+                    dirs[c.i].push((usize::MAX, (-gi[1]).atan2(-gi[0])));
+                }
+            }
         }
     }
     let mut rattler = vec![false; n];

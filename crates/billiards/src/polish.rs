@@ -9,7 +9,7 @@
 //! step the minimum-norm least-squares solution by CGLS, make the contacts
 //! exact.
 
-use crate::contacts::{Contact, ContactKind, Geometry, near_constraints};
+use crate::contacts::{CONTACT_TOL, Contact, ContactKind, Geometry, near_constraints};
 
 /// Largest disk count for which the Gauss–Newton polish runs (its CGLS
 /// solves cost about n² operations: a minute at n = 2000).
@@ -236,9 +236,11 @@ pub(crate) fn certify(geo: &Geometry, pos: &[[f64; 2]], r: f64, contacts: &[Cont
     let vars: Vec<_> = (0..2 * pos.len()).map(|_| lp.add_var(0.0, (-1.0, 1.0))).collect();
     let rho = lp.add_var(1.0, (0.0, 1.0));
     for c in contacts {
-        let (_, gi, dr) = geo.eval(c, pos, r);
-        let terms = contact_terms(c, gi, dr, rho, &vars);
-        lp.add_constraint(terms.as_slice(), ComparisonOp::Ge, 0.0);
+        let (_, _, dr) = geo.eval(c, pos, r);
+        for gi in geo.holding_directions(c, pos, r, CONTACT_TOL) {
+            let terms = contact_terms(c, gi, dr, rho, &vars);
+            lp.add_constraint(terms.as_slice(), ComparisonOp::Ge, 0.0);
+        }
     }
     let sol = lp.solve().ok()?.into_solution().ok()?;
     Some(sol.var_value(rho) <= CERTIFY_SLACK)
