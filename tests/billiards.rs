@@ -258,3 +258,31 @@ fn one_disk_filling_the_circle_is_certified_and_small_hard_wall_cases_still_are(
         }
     }
 }
+
+#[test]
+fn a_thousand_threads_asked_for_cost_no_more_than_one() {
+    // Regression: RAYON_NUM_THREADS=1000 made rayon start 1000 threads on
+    // this machine's few cores, whose search for work took 15 s of a 0.9 s
+    // run; the pool is now no larger than the cores and the seeds.
+    let args =
+        ["billiards", "--container", "square", "--n", "6", "--seeds", "4", "--restarts", "0", "--json"];
+    let timed = |threads: &str| {
+        let start = std::time::Instant::now();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_densest"))
+            .args(args)
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(crate::util::root())
+            .output()
+            .unwrap();
+        let seconds = start.elapsed().as_secs_f64();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        (serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap(), seconds)
+    };
+    let (one, t_one) = timed("1");
+    let (many, t_many) = timed("1000");
+    for k in 0..4 {
+        assert_eq!(one["runs"][k]["phi"], many["runs"][k]["phi"]);
+        assert_eq!(one["runs"][k]["collisions"], many["runs"][k]["collisions"]);
+    }
+    assert!(t_many < 3.0 * t_one + 2.0, "1000 threads: {t_many:.2} s, one thread: {t_one:.2} s");
+}

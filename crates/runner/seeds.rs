@@ -94,21 +94,54 @@ impl Bar {
     }
 }
 
-/// Runs `work` on every item on rayon's threads, counting finished items on
-/// `bar`. An item not yet started when a stop is requested is skipped
-/// (`None`); `work` itself should watch [`stop_requested`] if it is long.
+/// Threads asked for by the deprecated `densest billiards --threads` (0:
+/// none; RAYON_NUM_THREADS or the cores decide).
+static THREADS_ASKED: AtomicUsize = AtomicUsize::new(0);
+
+/// Asks for `threads` threads for the parallel work of this process, in
+/// place of RAYON_NUM_THREADS (the deprecated `densest billiards --threads`).
+pub fn ask_threads(threads: usize) {
+    THREADS_ASKED.store(threads, Ordering::Relaxed);
+}
+
+/// Threads for `items` independent items: as many as asked for
+/// ([`ask_threads`], else RAYON_NUM_THREADS as rayon reads it, else one per
+/// core), but never more than the cores available nor than the items.
+/// More would only spin: rayon's idle threads each search all the others
+/// for work, so that 1000 threads on 2 cores made a 0.7 s run take 36 s.
+fn pool_size(items: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let asked = match THREADS_ASKED.load(Ordering::Relaxed) {
+        0 => std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.parse().ok()).filter(|&k| k > 0),
+        k => Some(k),
+    };
+    asked.unwrap_or(cores).min(cores).min(items).max(1)
+}
+
+/// A thread pool for `items` items ([`pool_size`] threads), or `None` if
+/// the system refuses the threads: the work then runs on this thread, with
+/// the same results.
+fn pool(items: usize) -> Option<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new().num_threads(pool_size(items)).build().ok()
+}
+
+/// Runs `work` on every item in parallel (see [`pool_size`]), counting
+/// finished items on `bar`. An item not yet started when a stop is
+/// requested is skipped (`None`); `work` itself should watch
+/// [`stop_requested`] if it is long.
 pub fn run_items<T: Sync, R: Send>(items: &[T], bar: &Bar, work: impl Fn(&T) -> R + Sync) -> Vec<Option<R>> {
-    items
-        .par_iter()
-        .map(|item| {
-            if stop_requested() {
-                return None;
-            }
-            let r = work(item);
-            bar.inc();
-            Some(r)
-        })
-        .collect()
+    let one = |item: &T| {
+        if stop_requested() {
+            return None;
+        }
+        let r = work(item);
+        bar.inc();
+        Some(r)
+    };
+    match pool(items.len()) {
+        Some(pool) => pool.install(|| items.par_iter().map(one).collect()),
+        None => items.iter().map(one).collect(),
+    }
 }
 
 /// One ASC seed's result.
@@ -231,7 +264,7 @@ struct SeedTask<'a> {
     observer: SeedObserver<'a>,
 }
 
-/// Runs every task on rayon's threads with the plan's shape and schedule,
+/// Runs every task in parallel (see [`pool_size`]) with the plan's shape and schedule,
 /// from `start` if given, else from random starts and the task's own
 /// starts. The tasks take turns: a thread runs a task for a slice, then
 /// turns to the task with the fewest trial movements, so tasks of unequal
@@ -301,11 +334,14 @@ pub fn run_asc_tasks(
             }
         }
     };
-    rayon::scope(|scope| {
-        for _ in 0..rayon::current_num_threads() {
-            scope.spawn(|_| worker());
-        }
-    });
+    match pool(tasks.len()) {
+        Some(pool) => pool.scope(|scope| {
+            for _ in 0..pool.current_num_threads() {
+                scope.spawn(|_| worker());
+            }
+        }),
+        None => worker(),
+    }
     let mut results = results.into_inner().expect("results");
     results.sort_by_key(|r| (r.basis, r.seed));
     results

@@ -78,12 +78,12 @@ pub fn run(args: BilliardsArgs) -> Result<ExitCode> {
     seeds::install_stop_handler();
     let t0 = Instant::now();
     let bar = Bar::new(plan.seeds, "seeds");
-    let work = || seed_results(&plan, args.verbose, &bar);
-    let results = match args.threads {
+    match args.threads {
         Some(0) => bail!("--threads must be at least 1"),
-        Some(k) => rayon::ThreadPoolBuilder::new().num_threads(k).build()?.install(work),
-        None => work(),
-    };
+        Some(k) => seeds::ask_threads(k),
+        None => {}
+    }
+    let results = seed_results(&plan, args.verbose, &bar);
     bar.finish();
     let interrupted = seeds::stop_requested();
     let results = results?;
