@@ -2,8 +2,10 @@
 //! periodic images, contacts, and the grain picture coloured by lattice
 //! orientation.
 
-use crate::render::svg::{Attrs, Canvas};
+use crate::render::svg::{Attrs, Canvas, MAX_ELEMENTS};
 use densest_billiards::{ContactKind, Container, Disk, Packing};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
 
 /// The outline of a container, in pixels.
 enum Outline {
@@ -160,13 +162,47 @@ impl Frame {
         c.finish()
     }
 
+    /// The centres of the images of disk `d` that reach into the bounding box.
+    fn images<'a>(&'a self, d: &'a Disk) -> impl Iterator<Item = (f64, f64)> + 'a {
+        self.shifts.iter().map(|s| (d.x + s[0], d.y + s[1])).filter(|&(x, y)| {
+            !(x + d.r < self.x0 || x - d.r > self.x1 || y + d.r < self.y0 || y - d.r > self.y1)
+        })
+    }
+
+    /// Whether a packing of `disks` disks with `contacts` contacts is drawn
+    /// simply: its disks, contact segments and triangles (at most two for
+    /// three contacts), each in every image, would pass [`MAX_ELEMENTS`].
+    fn simple(&self, disks: usize, contacts: usize) -> bool {
+        (disks + 2 * contacts) * self.shifts.len() > MAX_ELEMENTS
+    }
+
+    /// Appends the images of disk `d` that reach into the bounding box to
+    /// the path data `path`, each a circle of two arcs.
+    fn disk_path(&self, path: &mut String, d: &Disk) {
+        let r = d.r * self.scale;
+        for (x, y) in self.images(d) {
+            let _ = write!(
+                path,
+                "M{} {}a{r:.3} {r:.3} 0 1 0 {} 0a{r:.3} {r:.3} 0 1 0 {} 0Z",
+                px(self.tx(x) - r),
+                px(self.ty(y)),
+                px(2.0 * r),
+                px(-2.0 * r)
+            );
+        }
+    }
+
+    /// Draws the disks of `paths` (path data by fill), one path a fill,
+    /// without outlines.
+    fn paths(&self, c: &mut Canvas, paths: &BTreeMap<String, String>) {
+        for (fill, d) in paths {
+            c.leaf("path", &[("d", d), ("fill", fill)]);
+        }
+    }
+
     /// Draws the images of disk `d` that reach into the bounding box.
     fn disk(&self, c: &mut Canvas, d: &Disk, fill: &str) {
-        for s in &self.shifts {
-            let (x, y) = (d.x + s[0], d.y + s[1]);
-            if x + d.r < self.x0 || x - d.r > self.x1 || y + d.r < self.y0 || y - d.r > self.y1 {
-                continue;
-            }
+        for (x, y) in self.images(d) {
             c.leaf(
                 "circle",
                 &[
@@ -198,13 +234,24 @@ pub fn svg(p: &Packing) -> String {
         p.contacts.len(),
         p.rattlers.len()
     );
-    let mut canvas = f.open(&title, 0);
     let pos: Vec<[f64; 2]> = p.disks.iter().map(|d| [d.x, d.y]).collect();
     let rattler: Vec<bool> = {
         let mut v = vec![false; pos.len()];
         p.rattlers.iter().for_each(|&i| v[i] = true);
         v
     };
+    let fill = |i: usize| if rattler[i] { "white" } else { "#c8d4e8" };
+    if f.simple(p.disks.len(), p.contacts.len()) {
+        // Too many elements: the disks only, one path a fill.
+        let mut canvas = f.open(&format!("{title} (drawn simply: disks only, rattlers white)"), 0);
+        let mut paths = BTreeMap::new();
+        for (i, d) in p.disks.iter().enumerate() {
+            f.disk_path(paths.entry(fill(i).to_string()).or_default(), d);
+        }
+        f.paths(&mut canvas, &paths);
+        return f.close(canvas, &[]);
+    }
+    let mut canvas = f.open(&title, 0);
     // Contact graph with displacement vectors (minimum image).
     let mut adj: Vec<Vec<usize>> = vec![Vec::new(); pos.len()];
     let disp = |i: usize, j: usize| frame.min_image([pos[j][0] - pos[i][0], pos[j][1] - pos[i][1]]);
@@ -215,7 +262,7 @@ pub fn svg(p: &Packing) -> String {
         }
     }
     for (i, d) in p.disks.iter().enumerate() {
-        f.disk(&mut canvas, d, if rattler[i] { "white" } else { "#c8d4e8" });
+        f.disk(&mut canvas, d, fill(i));
     }
     // Contact triangles.
     for i in 0..pos.len() {
@@ -283,6 +330,9 @@ pub fn svg(p: &Packing) -> String {
     f.close(canvas, &[])
 }
 
+/// Hues of a grain picture drawn simply (one path per colour).
+const SIMPLE_HUES: f64 = 36.0;
+
 /// Fill of disks that are not crystalline in the grain picture.
 const DISORDERED_FILL: &str = "#b4b4b4";
 
@@ -321,18 +371,83 @@ pub fn grains_svg(p: &Packing, rate: f64) -> String {
         g.largest(),
         g.largest_fraction()
     );
+    let simple = f.simple(p.disks.len(), 0);
     let mut canvas = f.open(&format!("{title}: {summary}"), 3);
+    let mut paths = BTreeMap::new();
     for (i, d) in p.disks.iter().enumerate() {
         let [re, im] = g.psi6[i];
-        let hue = (im.atan2(re) / std::f64::consts::TAU).rem_euclid(1.0);
+        let mut hue = (im.atan2(re) / std::f64::consts::TAU).rem_euclid(1.0);
+        if simple {
+            hue = (hue * SIMPLE_HUES).round() / SIMPLE_HUES;
+        }
         let fill = match (g.crystalline[i], g.grain[i]) {
             (false, _) => DISORDERED_FILL.to_string(),
             (true, Some(_)) => hsl(hue, 0.85, 0.5),
             (true, None) => hsl(hue, 0.6, 0.8),
         };
-        f.disk(&mut canvas, d, &fill);
+        if simple {
+            f.disk_path(paths.entry(fill).or_default(), d);
+        } else {
+            f.disk(&mut canvas, d, &fill);
+        }
     }
-    let legend =
-        "colour: lattice orientation arg(psi6)/6, the hue once round over 60 degrees; grey: not crystalline";
+    f.paths(&mut canvas, &paths);
+    let legend = if simple {
+        "colour: lattice orientation arg(psi6)/6 in steps of 60/36 degrees; grey: not crystalline (drawn simply)"
+    } else {
+        "colour: lattice orientation arg(psi6)/6, the hue once round over 60 degrees; grey: not crystalline"
+    };
     f.close(canvas, &[&title, &summary, legend])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use densest_billiards::StopReason;
+
+    /// `rows × per_row` disks of radius just below half their spacing in
+    /// rows on the square torus, with no contacts.
+    fn rows_on_the_torus(rows: usize, per_row: usize) -> Packing {
+        let container = Container::Torus { aspect: 1.0 };
+        let r = 0.4999 / per_row.max(rows) as f64;
+        let disks: Vec<Disk> = densest_billiards::start::hex_rows(&container, rows, per_row)
+            .into_iter()
+            .map(|[x, y]| Disk { x, y, r })
+            .collect();
+        let n = disks.len();
+        Packing {
+            container,
+            phi: n as f64 * std::f64::consts::PI * r * r,
+            phi_dynamics: 0.0,
+            disks,
+            contacts: Vec::new(),
+            rattlers: Vec::new(),
+            contact_tol: 1e-12,
+            min_noncontact_gap: 0.05,
+            collisions: 0,
+            polished: false,
+            certified: None,
+            stop: StopReason::CollisionLimit,
+        }
+    }
+
+    #[test]
+    fn a_million_disks_are_drawn_simply_and_the_picture_renders() {
+        // Regression: a 1,000,000-disk run ended in exit 2, "cannot parse the
+        // SVG: ... nodes limit reached" (resvg takes at most a million nodes).
+        let p = rows_on_the_torus(1000, 1000);
+        for picture in [svg(&p), grains_svg(&p, 0.001)] {
+            assert!(picture.matches("<path").count() < 100, "one path per colour");
+            let png = crate::render::png(&picture).expect("the picture renders");
+            assert!(png.starts_with(b"\x89PNG"));
+        }
+    }
+
+    #[test]
+    fn a_small_packing_is_drawn_disk_by_disk() {
+        let p = rows_on_the_torus(10, 10);
+        let picture = svg(&p);
+        assert!(picture.matches("<circle").count() >= 100);
+        assert!(!picture.contains("<path"));
+    }
 }

@@ -1,9 +1,10 @@
 //! Pictures of packings: the cell and its neighbouring images as SVG, with
 //! arcs drawn as true SVG arcs, and the same rendered to PNG.
 
-use crate::render::svg::Canvas;
+use crate::render::svg::{Canvas, MAX_ELEMENTS};
 use densest_asc::Packing;
 use densest_shapes::{Edge, Motion, Shape, Vec2};
+use std::collections::BTreeMap;
 use std::fmt::Write;
 
 /// Colours per basis index (colour-blind-safe palette, cycled).
@@ -135,6 +136,89 @@ impl View {
     }
 }
 
+/// The particles of a panel, each its own path (and its spikes lines).
+fn particles(c: &mut Canvas, shape: &Shape, items: &[(usize, Vec2, f64, bool)], stroke: f64) {
+    for (i, p, theta, central) in items {
+        let (d, spikes) = outline_path(shape, *p, *theta);
+        let opacity = if *central { 1.0 } else { 0.45 };
+        c.leaf(
+            "path",
+            &[
+                ("d", &d),
+                ("fill", &PALETTE[i % PALETTE.len()]),
+                ("fill-opacity", &opacity),
+                ("stroke", &"black"),
+                ("stroke-width", &format!("{stroke:.5}")),
+            ],
+        );
+        for (f, t) in spikes {
+            c.leaf(
+                "line",
+                &[
+                    ("x1", &format!("{:.6}", f.x)),
+                    ("y1", &format!("{:.6}", f.y)),
+                    ("x2", &format!("{:.6}", t.x)),
+                    ("y2", &format!("{:.6}", t.y)),
+                    ("stroke", &"black"),
+                    ("stroke-width", &format!("{:.5}", 2.0 * stroke)),
+                ],
+            );
+        }
+    }
+}
+
+/// The particles of a panel with more than [`MAX_ELEMENTS`] elements,
+/// drawn simply: those that reach into the view, one path per colour and
+/// opacity (outlines and all), the spikes one path.
+fn simple_particles(
+    c: &mut Canvas,
+    view: &View,
+    shape: &Shape,
+    items: &[(usize, Vec2, f64, bool)],
+    stroke: f64,
+) {
+    let reach = shape.circumradius();
+    let mut paths: BTreeMap<(usize, bool), String> = BTreeMap::new();
+    let mut spikes = String::new();
+    for (i, p, theta, central) in items {
+        if p.x + reach < view.lo.x
+            || p.x - reach > view.hi.x
+            || p.y + reach < view.lo.y
+            || p.y - reach > view.hi.y
+        {
+            continue;
+        }
+        let (d, sp) = outline_path(shape, *p, *theta);
+        paths.entry((i % PALETTE.len(), *central)).or_default().push_str(&d);
+        for (f, t) in sp {
+            let _ = write!(spikes, "M{:.6} {:.6}L{:.6} {:.6}", f.x, f.y, t.x, t.y);
+        }
+    }
+    for ((colour, central), d) in &paths {
+        c.leaf(
+            "path",
+            &[
+                ("d", d),
+                ("fill", &PALETTE[*colour]),
+                ("fill-opacity", &if *central { 1.0 } else { 0.45 }),
+                ("stroke", &"black"),
+                ("stroke-width", &format!("{stroke:.5}")),
+            ],
+        );
+    }
+    if !spikes.is_empty() {
+        c.leaf(
+            "path",
+            &[
+                ("d", &spikes),
+                ("fill", &"none"),
+                ("stroke", &"black"),
+                ("stroke-width", &format!("{:.5}", 2.0 * stroke)),
+            ],
+        );
+    }
+}
+
 /// Draws one packing: its elements on a white panel with the caption;
 /// `clip_id` must be unique in the document.
 fn panel(c: &mut Canvas, view: &View, shape: &Shape, packing: &Packing, caption: &str, clip_id: &str) {
@@ -173,32 +257,10 @@ fn panel(c: &mut Canvas, view: &View, shape: &Shape, packing: &Packing, caption:
         )],
     );
     let stroke = 1.0 / scale;
-    for (i, p, theta, central) in &items {
-        let (d, spikes) = outline_path(shape, *p, *theta);
-        let opacity = if *central { 1.0 } else { 0.45 };
-        c.leaf(
-            "path",
-            &[
-                ("d", &d),
-                ("fill", &PALETTE[i % PALETTE.len()]),
-                ("fill-opacity", &opacity),
-                ("stroke", &"black"),
-                ("stroke-width", &format!("{stroke:.5}")),
-            ],
-        );
-        for (f, t) in spikes {
-            c.leaf(
-                "line",
-                &[
-                    ("x1", &format!("{:.6}", f.x)),
-                    ("y1", &format!("{:.6}", f.y)),
-                    ("x2", &format!("{:.6}", t.x)),
-                    ("y2", &format!("{:.6}", t.y)),
-                    ("stroke", &"black"),
-                    ("stroke-width", &format!("{:.5}", 2.0 * stroke)),
-                ],
-            );
-        }
+    if items.len() * (1 + shape.spikes().len()) > MAX_ELEMENTS {
+        simple_particles(c, view, shape, &items, stroke);
+    } else {
+        particles(c, shape, &items, stroke);
     }
     let cell = [Vec2::zeros(), a, a + b, b];
     let pts: Vec<String> = cell.iter().map(|q| format!("{:.6},{:.6}", q.x, q.y)).collect();
@@ -224,4 +286,36 @@ fn panel(c: &mut Canvas, view: &View, shape: &Shape, packing: &Packing, caption:
         ],
         caption,
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix2;
+
+    /// `k × k` pentagons on the square lattice of the cell `[[k, 0], [0, k]]`.
+    fn square_of_pentagons(k: usize) -> (Shape, Packing) {
+        let shape = densest_shapes::families::regular_polygon(5).unwrap();
+        let side = 2.0 * k as f64;
+        let frac =
+            (0..k * k).map(|i| Vec2::new((i % k) as f64 / k as f64, (i / k) as f64 / k as f64)).collect();
+        let packing = Packing { lattice: Matrix2::new(side, 0.0, 0.0, side), frac, angle: vec![0.0; k * k] };
+        (shape, packing)
+    }
+
+    #[test]
+    fn a_packing_of_many_particles_is_drawn_simply_and_the_picture_renders() {
+        // 120,000 particles and their 8 images are more nodes than resvg takes.
+        let (shape, packing) = square_of_pentagons(347);
+        let picture = svg(&shape, &packing, "many");
+        assert!(picture.matches("<path").count() <= 16, "one path per colour and opacity");
+        let png = crate::render::png(&picture).expect("the picture renders");
+        assert!(png.starts_with(b"\x89PNG"));
+    }
+
+    #[test]
+    fn a_small_packing_has_a_path_per_particle_image() {
+        let (shape, packing) = square_of_pentagons(3);
+        assert_eq!(svg(&shape, &packing, "nine").matches("<path").count(), 81);
+    }
 }

@@ -5,6 +5,12 @@
 
 use std::fmt::{Display, Write as _};
 
+/// Most elements a picture draws one by one. resvg's parser refuses a
+/// document of more than 1,000,000 nodes ("nodes limit reached"); a packing
+/// that would need more than this many is drawn simply instead, its
+/// particles as one path per colour.
+pub const MAX_ELEMENTS: usize = 200_000;
+
 /// An attribute list: names and values.
 pub type Attrs<'a> = [(&'a str, &'a dyn Display)];
 
