@@ -43,9 +43,14 @@ pub enum BilliardsError {
     },
 }
 
-/// Largest number of disks of a run (the event loop packs a body index
-/// into 28 bits; memory is about [`BYTES_PER_DISK`] per disk, 20 GB here).
-pub const MAX_DISKS: usize = 50_000_000;
+/// Largest number of disks of a run: the largest size tried end to end
+/// (10,000,000 disks on the square torus: 4 GB, set-up to the first
+/// collision and the analysis of the result; a million reach their first
+/// collision in under 2 s). The event loop's 28-bit body index would
+/// allow 268 million, but the earlier limit of 50 million (20 GB at
+/// [`BYTES_PER_DISK`]) was never run, and beyond this size the memory of
+/// the result's analysis and files grows past what a workstation has.
+pub const MAX_DISKS: usize = 10_000_000;
 
 /// Estimated memory of a run per disk, in bytes: the body, its neighbour
 /// list, anchor and reach, its share of the cell lists, its calendar entry

@@ -100,7 +100,7 @@ fn every_parameter_error_names_its_parameter() {
 
 #[test]
 fn too_many_disks_are_refused_before_anything_is_allocated() {
-    // Refused by the documented limit at once (allocating 5e7 disks' state
+    // Refused by the documented limit at once (allocating 1e7 disks' state
     // and drawing their positions would take seconds and gigabytes).
     let params = Params::new(Container::Torus { aspect: 1.0 }, MAX_DISKS + 1);
     let start = std::time::Instant::now();

@@ -26,7 +26,9 @@ pub struct Options {
     /// Container: torus, strip, hexagon, square, circle or triangle.
     #[arg(long)]
     pub container: Option<String>,
-    /// Number of disks.
+    /// Number of disks, 1 to 10,000,000 (about 400 bytes of memory each; a
+    /// million reach their first collision in seconds, but need some 10^10
+    /// collisions to jam at E = 0.001, more than the default --max-collisions)
     #[arg(long)]
     pub n: Option<usize>,
     /// Number of seeds (run in parallel); the best packing is reported
