@@ -44,8 +44,9 @@ pub enum BilliardsError {
 }
 
 /// Largest number of disks of a run: the largest size tried end to end
-/// (10,000,000 disks on the square torus: 4 GB, set-up to the first
-/// collision and the analysis of the result; a million reach their first
+/// (10,000,000 disks on the square torus: 4.2 GB, set-up to the first
+/// collision, the analysis of the result and its files and pictures,
+/// exit 0 in 235 s on a loaded machine; a million reach their first
 /// collision in under 2 s). The event loop's 28-bit body index would
 /// allow 268 million, but the earlier limit of 50 million (20 GB at
 /// [`BYTES_PER_DISK`]) was never run, and beyond this size the memory of
