@@ -240,3 +240,49 @@ fn default_search_reports_its_confidence() {
         assert_eq!(seed_best, r["phi"].as_f64().unwrap());
     }
 }
+
+#[test]
+fn one_disk_filling_the_circle_is_certified_and_small_hard_wall_cases_still_are() {
+    // Regression: the disk that fills the circle (φ = 1) touches the wall
+    // all round; its one linearised contact had no direction (its centre is
+    // the circle's), so the LP found a "motion that grows the disks" and
+    // the disk was counted a rattler.
+    let v = json(&["billiards", "--container", "circle", "--n", "1", "--seeds", "2", "--json"]);
+    assert!((v["best"]["phi"].as_f64().unwrap() - 1.0).abs() < 1e-12, "{}", v["best"]["phi"]);
+    assert_eq!(v["confidence"]["certified"], true, "{}", v["confidence"]);
+    assert_eq!(v["best"]["rattlers"], 0);
+    for container in ["circle", "square", "triangle"] {
+        for n in ["2", "3"] {
+            let v = json(&["billiards", "--container", container, "--n", n, "--seeds", "2", "--json"]);
+            assert_eq!(v["confidence"]["certified"], true, "{container} {n}: {}", v["confidence"]);
+        }
+    }
+}
+
+#[test]
+fn a_thousand_threads_asked_for_cost_no_more_than_one() {
+    // Regression: RAYON_NUM_THREADS=1000 made rayon start 1000 threads on
+    // this machine's few cores, whose search for work took 15 s of a 0.9 s
+    // run; the pool is now no larger than the cores and the seeds.
+    let args =
+        ["billiards", "--container", "square", "--n", "6", "--seeds", "4", "--restarts", "0", "--json"];
+    let timed = |threads: &str| {
+        let start = std::time::Instant::now();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_densest"))
+            .args(args)
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(crate::util::root())
+            .output()
+            .unwrap();
+        let seconds = start.elapsed().as_secs_f64();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        (serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap(), seconds)
+    };
+    let (one, t_one) = timed("1");
+    let (many, t_many) = timed("1000");
+    for k in 0..4 {
+        assert_eq!(one["runs"][k]["phi"], many["runs"][k]["phi"]);
+        assert_eq!(one["runs"][k]["collisions"], many["runs"][k]["collisions"]);
+    }
+    assert!(t_many < 3.0 * t_one + 2.0, "1000 threads: {t_many:.2} s, one thread: {t_one:.2} s");
+}
