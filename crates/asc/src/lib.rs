@@ -107,9 +107,10 @@ mod structure;
 mod supercell;
 mod symmetry;
 
+pub use densest_space::wrap_unit;
 pub use moves::StrainStep;
 pub use observer::{Control, Observer, Outcome, Phase, Progress, Silent};
-pub use packing::{Neighbourhood, Packing, wrap_unit};
+pub use packing::{Neighbourhood, Packing};
 pub use polish::{Polish, Polished, polish};
 pub use schedule::{FineTune, Schedule, Stage};
 pub use search::{SeedSearch, search, search_from_random};

@@ -2,6 +2,7 @@
 //! angles, with the basis kept Lagrange–Gauss reduced.
 
 use densest_shapes::{CONTACT_TOLERANCE, Pose, Shape, Vec2, overlaps_within};
+use densest_space::{D2, ImageRange, Space, nearest_integer, wrap_unit};
 use nalgebra::Matrix2;
 
 /// Touching tolerance of the search's own checks, relative to the
@@ -73,64 +74,18 @@ impl Packing {
     }
 
     /// Replaces the basis by its Lagrange–Gauss reduction (same lattice,
-    /// shortest nearly orthogonal vectors), keeping every particle where it
-    /// is in space. Returns whether the basis changed.
+    /// shortest nearly orthogonal vectors, right-handed: [`D2::reduce`]),
+    /// keeping every particle where it is in space. Returns whether the
+    /// basis changed.
     pub fn reduce(&mut self) -> bool {
-        let mut a: Vec2 = self.lattice.column(0).into();
-        let mut b: Vec2 = self.lattice.column(1).into();
-        // Integer matrix U with [a b]_new = [a b]_old U, tracked as columns.
-        let mut ua = [1i64, 0];
-        let mut ub = [0i64, 1];
-        let mut changed = false;
-        for _ in 0..1000 {
-            if a.norm_squared() > b.norm_squared() {
-                std::mem::swap(&mut a, &mut b);
-                std::mem::swap(&mut ua, &mut ub);
-                changed = true;
-            }
-            let m = (a.dot(&b) / a.norm_squared()).round();
-            // A step beyond exact integers (or a zero vector) would make U
-            // inexact: the basis is left as far as it was reduced exactly.
-            if m == 0.0 || !m.is_finite() || m.abs() > MAX_REDUCTION_STEP {
-                break;
-            }
-            let mi = m as i64;
-            let step = |u: i64, v: i64| mi.checked_mul(v).and_then(|p| u.checked_sub(p));
-            let (Some(u0), Some(u1)) = (step(ub[0], ua[0]), step(ub[1], ua[1])) else { break };
-            b -= m * a;
-            ub = [u0, u1];
-            changed = true;
-        }
-        if !changed {
-            return false;
-        }
-        // Keep a right-handed basis.
-        if a.x * b.y - a.y * b.x < 0.0 {
-            b = -b;
-            ub = [-ub[0], -ub[1]];
-        }
-        let u = Matrix2::new(ua[0] as f64, ub[0] as f64, ua[1] as f64, ub[1] as f64);
-        let u_inv = u.try_inverse().expect("unimodular");
+        let Some(reduced) = D2::reduce(&self.lattice) else { return false };
+        let u_inv = reduced.change.cast::<f64>().try_inverse().expect("unimodular");
         for f in &mut self.frac {
             *f = wrap_unit(u_inv * *f);
         }
-        self.lattice = Matrix2::from_columns(&[a, b]);
+        self.lattice = reduced.basis;
         true
     }
-}
-
-/// Largest multiple of one basis vector a reduction step subtracts from
-/// the other: beyond it the integer matrix of the change of basis would no
-/// longer be exact in f64.
-const MAX_REDUCTION_STEP: f64 = 1e15;
-
-/// `x mod 1` in `[0, 1)` per component.
-pub fn wrap_unit(f: Vec2) -> Vec2 {
-    let w = |x: f64| {
-        let y = x - x.floor();
-        if y >= 1.0 { 0.0 } else { y }
-    };
-    Vec2::new(w(f.x), w(f.y))
 }
 
 /// Everything the overlap checks of one packing need, cached: Cartesian
@@ -140,7 +95,7 @@ pub fn wrap_unit(f: Vec2) -> Vec2 {
 pub struct Neighbourhood {
     lattice: Matrix2<f64>,
     lattice_inv: Matrix2<f64>,
-    range: ImageRange,
+    range: ImageRange<2>,
     reach2: f64,
     positions: Vec<Vec2>,
     rotations: Vec<(f64, f64)>,
@@ -245,7 +200,7 @@ impl Neighbourhood {
         if !own && test([0, 0], base) {
             return Some([0, 0]);
         }
-        let ([lo1, hi1], [lo2, hi2]) = self.range.around(frac);
+        let [[lo1, hi1], [lo2, hi2]] = self.range.around(&frac);
         for n1 in lo1..=hi1 {
             for n2 in lo2..=hi2 {
                 if n1 == 0 && n2 == 0 {
@@ -398,72 +353,9 @@ pub(crate) struct Blocker {
     pair: Option<(usize, usize, Cell)>,
 }
 
-/// `x.round()`, inlined. `f64::round` is a library call on the baseline
-/// x86-64 target, and this runs twice per pair tested: adding and
-/// subtracting 1.5 · 2⁵² rounds to the nearest integer in the FPU (exact for
-/// |x| < 2⁵¹), and only exact halves, where that rounds to even, go to the
-/// library call.
-#[inline]
-fn nearest_integer(x: f64) -> f64 {
-    const SHIFT: f64 = 6_755_399_441_055_744.0;
-    let r = (x + SHIFT) - SHIFT;
-    if x.abs() < 2_251_799_813_685_248.0 && (x - r).abs() != 0.5 { r } else { x.round() }
-}
-
 /// Of the two self-images `±v`, whether `v` is the one to keep.
 fn first_of_pair(v: &Vec2) -> bool {
     v.x > 0.0 || (v.x == 0.0 && v.y > 0.0)
-}
-
-/// Which lattice translations `Λ n` can bring a point at fractional offset
-/// `f` from another within `reach` of it. By Cramer's rule the first
-/// fractional coordinate of a vector `Λ (f + n)` of length below `reach`
-/// is below `r_1 = reach·|λ2|/det` in magnitude, and likewise for the
-/// second, so `n_1` runs over `[-r_1 - f_1, r_1 - f_1]`: one or two values
-/// per axis in a dense cell.
-#[derive(Clone, Copy, Debug)]
-struct ImageRange {
-    a: Vec2,
-    b: Vec2,
-    r: [f64; 2],
-}
-
-impl ImageRange {
-    fn new(lattice: &Matrix2<f64>, reach: f64) -> ImageRange {
-        let a: Vec2 = lattice.column(0).into();
-        let b: Vec2 = lattice.column(1).into();
-        let det = lattice.determinant().abs();
-        // A little more than the exact bounds, for the rounding of `d`.
-        let widen = |r: f64| r * (1.0 + 1e-9) + 1e-9;
-        ImageRange { a, b, r: [widen(reach * b.norm() / det), widen(reach * a.norm() / det)] }
-    }
-
-    /// The ranges of `n_1` and `n_2` for a fractional offset `f`.
-    #[inline]
-    fn around(&self, f: Vec2) -> (Cell, Cell) {
-        let [r1, r2] = self.r;
-        ([ceil_int(-r1 - f.x), floor_int(r1 - f.x)], [ceil_int(-r2 - f.y), floor_int(r2 - f.y)])
-    }
-
-    #[inline]
-    fn translation(&self, [n1, n2]: Cell) -> Vec2 {
-        self.a * n1 as f64 + self.b * n2 as f64
-    }
-}
-
-/// `⌊x⌋` as an integer, for the moderate `x` of [`ImageRange::around`]
-/// (`f64::floor` is a library call on the baseline x86-64 target).
-#[inline]
-fn floor_int(x: f64) -> i64 {
-    let t = x as i64;
-    t - i64::from(x < t as f64)
-}
-
-/// `⌈x⌉` as an integer (see [`floor_int`]).
-#[inline]
-fn ceil_int(x: f64) -> i64 {
-    let t = x as i64;
-    t + i64::from(x > t as f64)
 }
 
 #[cfg(test)]
@@ -486,55 +378,6 @@ mod tests {
         let mut p = Packing { lattice, frac: vec![Vec2::new(0.25, 0.5)], angle: vec![0.0] };
         assert!(p.reduce());
         assert!(p.lattice.column(1).norm() < 2.0, "{}", p.lattice);
-    }
-
-    #[test]
-    fn the_image_ranges_hold_every_image_within_reach() {
-        use rand::{Rng, SeedableRng};
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        for _ in 0..200 {
-            let a = Vec2::new(rng.random_range(0.5..3.0), rng.random_range(-0.5..0.5));
-            let b = Vec2::new(rng.random_range(-1.5..1.5), rng.random_range(0.3..4.0));
-            let lattice = Matrix2::from_columns(&[a, b]);
-            let reach = rng.random_range(0.5..4.0);
-            let range = ImageRange::new(&lattice, reach);
-            let f = Vec2::new(rng.random_range(-0.5..0.5), rng.random_range(-0.5..0.5));
-            let ([lo1, hi1], [lo2, hi2]) = range.around(f);
-            for n1 in -12i64..=12 {
-                for n2 in -12i64..=12 {
-                    let d = lattice * f + range.translation([n1, n2]);
-                    if d.norm() < reach {
-                        assert!((lo1..=hi1).contains(&n1) && (lo2..=hi2).contains(&n2), "{n1} {n2}");
-                    }
-                }
-            }
-        }
-        for x in [-2.5, -2.0, -0.3, 0.0, 0.3, 2.0, 2.5] {
-            assert_eq!(floor_int(x) as f64, x.floor());
-            assert_eq!(ceil_int(x) as f64, x.ceil());
-        }
-    }
-
-    #[test]
-    fn nearest_integer_is_round() {
-        for x in [
-            0.0,
-            0.3,
-            -0.3,
-            0.7,
-            -0.7,
-            0.49999999999999994,
-            1.5000000000000002,
-            -2.6,
-            1e6 + 0.25,
-            3e15 + 1.0,
-            1e300,
-        ] {
-            assert_eq!(nearest_integer(x), x.round(), "{x}");
-        }
-        for x in [0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 1e15 + 0.5] {
-            assert_eq!(nearest_integer(x), x.round(), "{x}");
-        }
     }
 
     #[test]

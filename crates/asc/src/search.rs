@@ -586,7 +586,7 @@ impl<'a> Search<'a> {
                     sizes.record_translation(ok);
                     if ok {
                         let inv = self.packing.lattice.try_inverse().unwrap_or_else(Matrix2::identity);
-                        let f = crate::packing::wrap_unit(inv * q);
+                        let f = densest_space::wrap_unit(inv * q);
                         self.packing.frac[i] = f;
                         self.near.set_particle(i, self.packing.lattice * f, c, s);
                     }

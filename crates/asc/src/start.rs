@@ -1,8 +1,9 @@
 //! Initial packings: dilute random ones, or a given one.
 
-use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE, wrap_unit};
+use crate::packing::{Neighbourhood, Packing, SEARCH_TOLERANCE};
 use crate::symmetry::PointGroup;
 use densest_shapes::{Shape, Vec2};
+use densest_space::wrap_unit;
 use nalgebra::Matrix2;
 use rand::Rng;
 use std::f64::consts::{PI, TAU};

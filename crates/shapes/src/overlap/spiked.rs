@@ -196,7 +196,7 @@ mod tests {
             let tol = CONTACT_TOLERANCE * a.circumradius.max(b.circumradius);
             let mut overlapping = 0;
             for _ in 0..20_000 {
-                let m = Motion::random_within(&mut rng, reach);
+                let m = crate::motion::random_within(&mut rng, reach);
                 let outcome = spiked_overlap(a, b, sa, sb, &m, tol);
                 assert_eq!(outcome, edge_pairs_overlap(a, b, &m, tol), "k={ka}, {kb}: {m:?}");
                 overlapping += outcome as usize;

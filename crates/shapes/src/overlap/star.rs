@@ -195,7 +195,7 @@ mod tests {
             let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
             let mut proofs = 0;
             for _ in 0..20_000 {
-                let m = Motion::random_within(&mut rng, reach);
+                let m = crate::motion::random_within(&mut rng, reach);
                 if stars_overlap(sa, sb, &m, tol) {
                     proofs += 1;
                     assert!(edge_pairs_overlap(&a.body.solid, &b.body.solid, &m, tol), "k={ka}, {kb}: {m:?}");
