@@ -4,11 +4,12 @@ use nalgebra::{Matrix2, Matrix3, SMatrix, SVector};
 
 /// `x mod 1` in `[0, 1)` per component.
 #[inline]
-pub fn wrap_unit<const D: usize>(f: SVector<f64, D>) -> SVector<f64, D> {
-    f.map(|x| {
-        let y = x - x.floor();
-        if y >= 1.0 { 0.0 } else { y }
-    })
+pub fn wrap_unit<const D: usize>(mut f: SVector<f64, D>) -> SVector<f64, D> {
+    for x in f.iter_mut() {
+        let y = *x - x.floor();
+        *x = if y >= 1.0 { 0.0 } else { y };
+    }
+    f
 }
 
 /// `x.round()`, inlined. `f64::round` is a library call on the baseline
@@ -100,16 +101,20 @@ impl<const D: usize> ImageRange<D> {
     }
 
     /// The range `[lo, hi]` of each `n_i` for a fractional offset `f`.
-    #[inline]
+    #[inline(always)]
     pub fn around(&self, f: &SVector<f64, D>) -> [[i64; 2]; D] {
-        std::array::from_fn(|i| [ceil_int(-self.r[i] - f[i]), floor_int(self.r[i] - f[i])])
+        let mut out = [[0; 2]; D];
+        for ((range, r), x) in out.iter_mut().zip(&self.r).zip(f.iter()) {
+            *range = [ceil_int(-r - x), floor_int(r - x)];
+        }
+        out
     }
 
     /// The translation `Λ n`.
-    #[inline]
+    #[inline(always)]
     pub fn translation(&self, n: [i64; D]) -> SVector<f64, D> {
         let mut t = self.basis[0] * n[0] as f64;
-        for (b, &k) in self.basis.iter().zip(&n).skip(1) {
+        for (b, &k) in self.basis[1..].iter().zip(&n[1..]) {
             t += b * k as f64;
         }
         t
