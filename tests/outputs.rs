@@ -263,8 +263,12 @@ fn a_full_stdout_is_the_one_line_error_not_a_panic() {
         let o = into_a_full_disk(args);
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
-        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
-        assert!(err.starts_with("densest: error: ") && err.contains("stdout"), "{args:?}: {err}");
+        // A log (stderr is piped here) may hold progress lines before it;
+        // the error is one line, the last.
+        let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("densest: error: ")).collect();
+        assert_eq!(errors.len(), 1, "{args:?}: {err}");
+        assert_eq!(err.lines().last(), Some(errors[0]), "{args:?}: {err}");
+        assert!(errors[0].contains("stdout") && !err.contains("panicked"), "{args:?}: {err}");
     }
     assert!(out.join("best.json").exists(), "the run's files are written before its output");
 }
