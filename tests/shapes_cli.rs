@@ -14,6 +14,9 @@ fn every_shape_file_builds_and_reports_its_properties() {
         let path = entry.unwrap().path();
         let rel = format!("shapes/{}", path.file_name().unwrap().to_str().unwrap());
         let v = json(&["shape", &rel, "--json"]);
+        if v["dim"] == 3 {
+            continue; // a solid: tests/solids_cli.rs
+        }
         let area = v["area"].as_f64().unwrap();
         assert!(area > 0.0 && area.is_finite(), "{rel}");
         assert!(v["circumradius"].as_f64().unwrap() >= v["inradius"].as_f64().unwrap(), "{rel}");

@@ -8,6 +8,7 @@ mod lattice;
 mod outputs;
 mod run;
 mod shapes_cli;
+mod solids_cli;
 mod standalone;
 mod sweep;
 mod util;

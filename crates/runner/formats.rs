@@ -4,6 +4,7 @@
 //!   a directory, device or FIFO.
 //! - [`shape_file`]: shape files (TOML, or JSON with HOOMD's keys) and the
 //!   written form of edges.
+//! - [`solid_file`]: 3D shape files (solids), told apart by their family.
 //! - [`packing_json`]: the packing file (JSON): fields, writer, reader's
 //!   checks, and the packing it describes.
 //! - [`gsd_frame`]: GSD frames read as packings; [`gsd_export`]: packings
@@ -20,3 +21,4 @@ pub mod gsd_frame;
 pub mod lattice_json;
 pub mod packing_json;
 pub mod shape_file;
+pub mod solid_file;

@@ -22,19 +22,32 @@ pub use densest::formats::gsd_frame;
 use anyhow::{Result, anyhow, bail};
 use std::path::Path;
 
-/// Shape files ([`densest::formats::shape_file`]), read from the disk or
-/// the built-in copies.
+/// Shape files ([`densest::formats::shape_file`], and solids:
+/// [`densest::formats::solid_file`]), read from the disk or the built-in
+/// copies.
 pub mod shape_file {
     pub use densest::formats::shape_file::*;
+    pub use densest::formats::solid_file::{LoadedSolid, parse_solid, solid_family_of};
 
     use crate::input::Kind;
     use anyhow::{Context, Result};
     use std::path::Path;
 
-    /// Reads and builds a shape file, applying `--set` overrides. A file
+    /// Reads and builds a 2D shape file, applying `--set` overrides. A file
     /// of another kind (a run file naming its `shape`, a sweep or billiards
-    /// file) is refused as that kind, not by the shape file's keys.
+    /// file) is refused as that kind, not by the shape file's keys; a solid
+    /// is refused by [`parse_shape`].
     pub fn load_shape(path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
+        parse_shape(&read_shape_text(path)?, path, sets)
+    }
+
+    /// Reads and builds a 2D or a 3D shape file, as [`load_shape`].
+    pub fn load_any_shape(path: &Path, sets: &[(String, f64)]) -> Result<AnyShape> {
+        parse_any_shape(&read_shape_text(path)?, path, sets)
+    }
+
+    /// The text of a shape file, refused when it is a file of another kind.
+    fn read_shape_text(path: &Path) -> Result<String> {
         let text = crate::input::read_text(path)
             .with_context(|| format!("{}: cannot read the shape file", path.display()))?;
         if !is_json(&text)
@@ -44,18 +57,44 @@ pub mod shape_file {
         {
             crate::input::expect_kind(path, kind, &[Kind::Shape])?;
         }
-        parse_shape(&text, path, sets)
+        Ok(text)
     }
 
-    /// Builds a shape file from its text, applying `--set` overrides; a
+    /// Builds a 2D shape file from its text, applying `--set` overrides; a
     /// shape whose parameters were set takes the seed tables' entry for the
     /// new values as its reference (the file's names its own parameters).
+    /// A solid is refused: only `densest shape` and `densest overlap` read
+    /// them so far.
     pub fn parse_shape(text: &str, path: &Path, sets: &[(String, f64)]) -> Result<LoadedShape> {
+        if let Some(family) = solid_family_of(text) {
+            anyhow::bail!(
+                "{}: family {family:?} is a 3D shape: 3D search is not built yet \
+                 (`densest shape` and `densest overlap` read 3D shapes)",
+                path.display()
+            );
+        }
         let mut shape = densest::formats::shape_file::parse_shape(text, path, sets)?;
         if !sets.is_empty() {
             shape.reference = crate::reference::lookup(&shape.family, &shape.params)?.map(|e| e.id);
         }
         Ok(shape)
+    }
+
+    /// A 2D shape or a 3D solid, as its family says.
+    #[derive(Debug, Clone)]
+    pub enum AnyShape {
+        /// A 2D shape (both boxed: the variants differ much in size).
+        Plane(Box<LoadedShape>),
+        /// A 3D solid.
+        Space(Box<LoadedSolid>),
+    }
+
+    /// Builds a 2D or a 3D shape file from its text (see [`parse_shape`]).
+    pub fn parse_any_shape(text: &str, path: &Path, sets: &[(String, f64)]) -> Result<AnyShape> {
+        Ok(match solid_family_of(text) {
+            Some(_) => AnyShape::Space(Box::new(parse_solid(text, path, sets)?)),
+            None => AnyShape::Plane(Box::new(parse_shape(text, path, sets)?)),
+        })
     }
 }
 

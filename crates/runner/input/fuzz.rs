@@ -1,4 +1,4 @@
-//! Mutation fuzzing of every input reader: the shape, run, sweep and
+//! Mutation fuzzing of every input reader: the shape (2D and solid), run, sweep and
 //! billiards files the repository ships and a packing file, mutated
 //! (truncated, numbers replaced by huge, tiny, negative or non-finite
 //! values, lines dropped, keys renamed, values given another type) and
@@ -171,7 +171,8 @@ fn read_as_the_commands_do(path: &Path, text: &str) -> Result<(), String> {
         return json.to_packing(&path.display().to_string()).map(drop).map_err(fail);
     }
     match kind_of(path, text).map_err(fail)? {
-        Kind::Shape => shape_file::parse_shape(text, path, &[]).map(drop).map_err(fail),
+        // 2D shapes and solids, as `densest shape` reads them.
+        Kind::Shape => shape_file::parse_any_shape(text, path, &[]).map(drop).map_err(fail),
         Kind::Run => run_file::parse_run(path, text, &[])
             .and_then(|plan| run_file::load_start(&plan))
             .map(drop)
