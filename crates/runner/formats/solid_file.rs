@@ -217,6 +217,13 @@ pub fn parse_solid(text: &str, path: &Path, sets: &[(String, f64)]) -> Result<Lo
         }
         _ => unreachable!("every solid family is matched"),
     };
+    // Parameters each finite can still make a body f64 cannot measure.
+    let (volume, circumradius) = (solid.volume(), solid.circumradius());
+    if !(volume.is_finite() && volume > 0.0 && circumradius.is_finite()) {
+        bail!(
+            "{name}: the solid is too large or too small for f64: volume {volume:e}, circumradius {circumradius:e}"
+        );
+    }
     let solid_name = file.solid.as_ref().filter(|_| named).map(|s| s.get_ref().clone());
     let label = match (&file.name, &solid_name) {
         (Some(n), _) if !renamed => n.clone(),
@@ -309,5 +316,8 @@ mod tests {
         let e = parse("family = \"sphere\"", &[("p".into(), 1.0)]).unwrap_err().to_string();
         assert!(e.contains("--set p: unknown parameter (family \"sphere\" has no parameters to set)"), "{e}");
         assert!(error("family = \"sphere\"\nradius = 2").contains("unknown field `radius`"));
+        let e = error("family = \"ellipsoid\"\na = 1e308\nb = 1e308\nc = 1");
+        assert!(e.starts_with("s.toml: the solid is too large or too small for f64: volume inf"), "{e}");
+        assert!(error("family = \"spherocylinder\"\naspect = 1e308").contains("too large or too small"));
     }
 }
