@@ -25,7 +25,9 @@ mod solid;
 
 pub use densest_shapes::CONTACT_TOLERANCE;
 pub use error::SolidError;
-pub use overlap::{Separation, overlaps, overlaps_within, separation};
+pub use overlap::{
+    SeparatingAxisHint, Separation, overlaps, overlaps_with_hint, overlaps_within, separation,
+};
 pub use polyhedron::families::{self, Archimedean, Platonic};
 pub use polyhedron::{HULL_TOLERANCE, Polyhedron};
 pub use solid::{Ellipsoid, Solid, Sphere, Spherocylinder, Superball};

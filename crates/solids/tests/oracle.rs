@@ -12,8 +12,8 @@ use common::{
     tangent_pose,
 };
 use densest_solids::{
-    Archimedean, CONTACT_TOLERANCE, Ellipsoid, Platonic, Pose, Solid, Sphere, Spherocylinder, Superball,
-    overlaps, separation,
+    Archimedean, CONTACT_TOLERANCE, Ellipsoid, Platonic, Pose, SeparatingAxisHint, Solid, Sphere,
+    Spherocylinder, Superball, Vec3, overlaps, overlaps_with_hint, separation,
 };
 use nalgebra::UnitQuaternion;
 use rand::{Rng, SeedableRng};
@@ -350,4 +350,44 @@ fn separation_gradient_matches_finite_differences() {
             }
         }
     }
+}
+
+/// A caller's hint changes no answer: along walks of small moves (the
+/// hint's use) for every kind of pair; and an apart answer past the
+/// bounding spheres leaves its axis in the hint.
+#[test]
+fn a_separating_axis_hint_never_changes_the_answer() {
+    let mut rng = ChaCha8Rng::seed_from_u64(25);
+    let solids: Vec<Solid> = polyhedra().into_iter().chain(round()).chain(curved()).collect();
+    for (i, a) in solids.iter().enumerate() {
+        for (j, b) in solids.iter().enumerate() {
+            let mut hint = SeparatingAxisHint::default();
+            let mut pose = random_pose(&mut rng, a, b);
+            for step in 0..400 {
+                if step % 100 == 0 {
+                    pose = random_pose(&mut rng, a, b);
+                }
+                let nudge = Vec3::new(
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                    rng.random_range(-1.0..1.0),
+                );
+                let turn = UnitQuaternion::from_scaled_axis(0.02 * nudge);
+                pose =
+                    Pose::from_parts((pose.translation.vector + 0.02 * nudge).into(), turn * pose.rotation);
+                let verdict = overlaps(a, b, &pose);
+                assert_eq!(
+                    overlaps_with_hint(a, b, &pose, &mut hint),
+                    verdict,
+                    "solids {i}, {j} at {pose:?}"
+                );
+            }
+        }
+    }
+    let cube = Solid::Polyhedron(Platonic::Cube.polyhedron());
+    let edge = 2.0 / 3f64.sqrt();
+    let mut hint = SeparatingAxisHint::default();
+    assert!(!overlaps_with_hint(&cube, &cube, &Pose::translation(1.01 * edge, 0.1, 0.0), &mut hint));
+    assert_ne!(hint, SeparatingAxisHint::default());
+    assert!(overlaps_with_hint(&cube, &cube, &Pose::translation(0.99 * edge, 0.1, 0.0), &mut hint));
 }

@@ -33,7 +33,7 @@ const DEAD: Face = Face { corners: [0; 3], normal: Vec3::new(0.0, 0.0, 0.0), dis
 
 /// The face of corners `corners` (outward: counter-clockwise seen from
 /// outside), or `None` for a sliver or a face the origin is not inside of.
-fn face(points: &[Vec3], corners: [usize; 3]) -> Option<Face> {
+fn face(points: &[Vec3], corners: [usize; 3], margin: f64) -> Option<Face> {
     let [a, b, c] = corners.map(|i| points[i]);
     let cross = (b - a).cross(&(c - a));
     let length = cross.norm();
@@ -42,22 +42,51 @@ fn face(points: &[Vec3], corners: [usize; 3]) -> Option<Face> {
     }
     let normal = cross / length;
     let distance = normal.dot(&a);
-    (distance >= 0.0).then_some(Face { corners, normal, distance, alive: true })
+    (distance >= -margin).then_some(Face { corners, normal, distance, alive: true })
 }
 
 /// Grows a polytope from the tetrahedron `start` (which holds the origin)
 /// until a certificate at `tol`, with rounding bound `margin`.
 pub(crate) fn expand(pair: &Placed, start: &[Vec3; 4], tol: f64, margin: f64) -> Verdict {
+    grow(pair, start, &[[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]], tol, margin)
+}
+
+/// When GJK's simplex is a triangle through the origin (within rounding):
+/// the bipyramid over it, apexes the supports along both of its normals,
+/// holds the origin; a support within `tol` of the plane proves *apart*.
+pub(crate) fn expand_flat(pair: &Placed, triangle: &[Vec3; 3], tol: f64, margin: f64) -> Verdict {
+    let [a, b, c] = *triangle;
+    let normal = (b - a).cross(&(c - a));
+    let length = normal.norm();
+    if length == 0.0 {
+        return Verdict::Undecided(Vec3::z());
+    }
+    let n = normal / length;
+    let (up, down) = (pair.support(&n), pair.support(&-n));
+    if up.dot(&n) <= tol - margin {
+        return Verdict::Apart(-n);
+    }
+    if -down.dot(&n) <= tol - margin {
+        return Verdict::Apart(n);
+    }
+    let faces = [[0, 1, 3], [1, 2, 3], [2, 0, 3], [1, 0, 4], [2, 1, 4], [0, 2, 4]];
+    grow(pair, &[a, b, c, up, down], &faces, tol, margin)
+}
+
+/// Grows the convex polytope of points `start` and triangles `triangles`
+/// (which holds the origin; any orientation) until a certificate.
+fn grow(pair: &Placed, start: &[Vec3], triangles: &[[usize; 3]], tol: f64, margin: f64) -> Verdict {
     let mut points = [Vec3::zeros(); MAX_POINTS];
-    points[..4].copy_from_slice(start);
-    let mut count = 4;
+    points[..start.len()].copy_from_slice(start);
+    let mut count = start.len();
+    let inside = start.iter().sum::<Vec3>() / count as f64;
     let mut faces = [DEAD; MAX_FACES];
     let mut face_count = 0;
-    for (corners, opposite) in [([0, 1, 2], 3), ([0, 3, 1], 2), ([0, 2, 3], 1), ([1, 3, 2], 0)] {
+    for &corners in triangles {
         let [a, b, c] = corners.map(|i| points[i]);
-        let outward = (b - a).cross(&(c - a)).dot(&(points[opposite] - a)) < 0.0;
-        let corners = if outward { corners } else { [corners[0], corners[2], corners[1]] };
-        let Some(f) = face(&points, corners) else { return Verdict::Undecided(Vec3::z()) };
+        let inward = (b - a).cross(&(c - a)).dot(&(inside - a)) > 0.0;
+        let corners = if inward { [corners[0], corners[2], corners[1]] } else { corners };
+        let Some(f) = face(&points, corners, margin) else { return Verdict::Undecided(Vec3::z()) };
         faces[face_count] = f;
         face_count += 1;
     }
@@ -105,7 +134,7 @@ pub(crate) fn expand(pair: &Placed, start: &[Vec3; 4], tol: f64, margin: f64) ->
             }
         }
         for [a, b] in &horizon[..edges] {
-            let Some(f) = face(&points, [*a, *b, new]) else { return Verdict::Undecided(-normal) };
+            let Some(f) = face(&points, [*a, *b, new], margin) else { return Verdict::Undecided(-normal) };
             if face_count == MAX_FACES {
                 return Verdict::Undecided(-normal);
             }

@@ -46,7 +46,12 @@ pub(crate) fn decide(pair: &Placed, tol: f64) -> Verdict {
     for _ in 0..MAX_STEPS {
         let length = v.norm();
         if length <= margin {
-            return Verdict::Undecided(best);
+            return if simplex.len == 3 {
+                let [a, b, c, _] = simplex.points;
+                super::epa::expand_flat(pair, &[a, b, c], tol, margin)
+            } else {
+                Verdict::Undecided(best)
+            };
         }
         let n = v / length;
         let (s, w) = pair.separation_along(&n);
@@ -105,4 +110,44 @@ pub(crate) fn distance(pair: &Placed, accuracy: f64) -> Option<(f64, Vec3)> {
         v = simplex.reduce()?;
     }
     (lower > 0.0).then_some((lower, best))
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Quaternion, Translation3, UnitQuaternion};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::{Verdict, decide};
+    use crate::overlap::support::Placed;
+    use crate::{Archimedean, CONTACT_TOLERANCE, Pose, Solid, Vec3};
+
+    /// Near-tangent truncated icosahedra (vertex on vertex, moved by
+    /// ±10^-11.5…10^-3 R along a random normal) are almost all certified by
+    /// GJK and EPA: GJK's simplex ending flat through the origin is grown as
+    /// a bipyramid instead of going to the exact (slow) fallback.
+    #[test]
+    fn near_tangent_polyhedra_rarely_need_the_fallback() {
+        let s = Solid::Polyhedron(Archimedean::TruncatedIcosahedron.polyhedron());
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let unit = |rng: &mut ChaCha8Rng| {
+            Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                .normalize()
+        };
+        let mut undecided = 0;
+        for _ in 0..1000 {
+            let q = unit(&mut rng);
+            let rotation =
+                UnitQuaternion::from_quaternion(Quaternion::new(rng.random_range(-1.0..1.0), q.x, q.y, q.z));
+            let n = unit(&mut rng);
+            let gap =
+                10f64.powf(rng.random_range(-11.5..-3.0)) * if rng.random::<bool>() { 1.0 } else { -1.0 };
+            let on_b = rotation * s.support_point(&(rotation.inverse() * -n));
+            let pose = Pose::from_parts(Translation3::from(s.support_point(&n) - on_b + gap * n), rotation);
+            if let Verdict::Undecided(_) = decide(&Placed::new(&s, &s, &pose), CONTACT_TOLERANCE) {
+                undecided += 1;
+            }
+        }
+        assert!(undecided <= 20, "{undecided} of 1000 undecided");
+    }
 }

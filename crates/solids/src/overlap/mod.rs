@@ -9,12 +9,16 @@
 //!    overlap;
 //! 2. spheres and spherocylinders: the distance between centres or axis
 //!    segments, in closed form;
-//! 3. polyhedra: GJK on vertex supports, ended by a certificate (an axis
-//!    with s(n) ≥ −τR, or a tetrahedron of the Minkowski difference holding
-//!    a ball of radius τR), grown by EPA when the tetrahedron holds the
-//!    origin too near a face; undecided, the separating-axis test over face
-//!    normals and the edge × edge axes of the Minkowski difference's facets,
-//!    which gives δ exactly when it is ≤ 0;
+//! 3. polyhedra: pairs as small as two tetrahedra go straight to the
+//!    separating-axis test over face normals and the edge × edge axes of
+//!    the Minkowski difference's facets (it gives δ exactly when it is ≤ 0,
+//!    and stops at the first axis that proves *apart*); larger pairs run GJK
+//!    on vertex supports, ended by a certificate (an axis with s(n) ≥ −τR,
+//!    or a tetrahedron of the Minkowski difference holding a ball of radius
+//!    τR), grown by EPA when the tetrahedron holds the origin too near a
+//!    face or the simplex ends as a triangle through the origin (vertex on
+//!    vertex near contact: grown from the bipyramid over it); undecided, the
+//!    separating-axis test;
 //! 4. ellipsoids: the Perram–Wertheim contact function;
 //! 5. every other pair (superballs, mixed): GJK as in 3, undecided, an
 //!    ascent of s(n) for an apart certificate, else overlap.
@@ -28,6 +32,10 @@
 //! within about 1e-8 rad of parallel (see `sat`); for the other curved pairs β is what
 //! the ascent leaves, below 1·τR on the oracle's near-tangent poses. The
 //! band stated and tested is −τR ≤ δ < τR: outside it the answer is exact.
+//!
+//! [`overlaps_with_hint`] first tries the axis that proved the pair apart
+//! last time (one support query, a lower bound of δ like any other), so a
+//! caller that moves particles a little keeps most tests to that query.
 
 mod ascent;
 mod ellipsoids;
@@ -43,7 +51,7 @@ pub use densest_shapes::CONTACT_TOLERANCE;
 use gjk::Verdict;
 use support::Placed;
 
-use crate::{Pose, Solid, Vec3};
+use crate::{Polyhedron, Pose, Solid, Vec3};
 
 /// The signed separation of two solids, its direction and witness points.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -89,6 +97,35 @@ pub fn overlaps(a: &Solid, b: &Solid, b_in_a: &Pose) -> bool {
 
 /// Whether the signed separation is below −`tol` (an absolute length).
 pub fn overlaps_within(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64) -> bool {
+    decide(a, b, b_in_a, tol, &mut None)
+}
+
+/// The axis that last proved a pair apart, kept by the caller (one per
+/// pair) for [`overlaps_with_hint`]: poses that change little between calls
+/// are usually still apart along it, which one support query proves.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SeparatingAxisHint {
+    /// A unit direction in A's frame, from A towards B.
+    axis: Option<Vec3>,
+}
+
+/// [`overlaps`] trying `hint`'s axis first and storing in it the axis of
+/// an *apart* answer. The answer is the same as [`overlaps`]' whatever the
+/// hint holds: the axis only adds a certificate that is checked.
+pub fn overlaps_with_hint(a: &Solid, b: &Solid, b_in_a: &Pose, hint: &mut SeparatingAxisHint) -> bool {
+    let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
+    decide(a, b, b_in_a, tol, &mut hint.axis)
+}
+
+/// Polyhedron pairs whose whole separating-axis test costs at most this
+/// many vertex dot products (face normals times vertices both ways, plus
+/// edge pairs) go to it directly instead of GJK: two tetrahedra (68) do,
+/// which halves their time near contact; two cubes (240) are faster by GJK.
+const SAT_FIRST_WORK: usize = 100;
+
+/// Whether the separation is below −`tol`, trying the axis in `hint` first
+/// and storing there the axis of an *apart* answer where one is known.
+fn decide(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64, hint: &mut Option<Vec3>) -> bool {
     let d = b_in_a.translation.vector;
     let reach = a.circumradius() + b.circumradius();
     let distance_squared = d.norm_squared();
@@ -102,39 +139,53 @@ pub fn overlaps_within(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64) -> bool {
     if let (Some(ra), Some(rb)) = (as_round(a), as_round(b)) {
         return round_separation(ra, rb, b_in_a).distance < -tol;
     }
-    match (a, b) {
+    let pair = Placed::new(a, b, b_in_a);
+    if let Some(n) = *hint
+        && pair.separation_along(&n).0 >= -tol + pair.rounding()
+    {
+        return false;
+    }
+    let verdict = match (a, b) {
         (Solid::Ellipsoid(ea), Solid::Ellipsoid(eb)) => {
-            let rotation = b_in_a.rotation.to_rotation_matrix().into_inner();
             let needed = (1.0 - tol / reach).powi(2);
-            ellipsoids::contact_function(ea, eb, &rotation, &d, needed) < needed
+            return ellipsoids::contact_function(ea, eb, &pair.rotation, &d, needed) < needed;
         }
         (Solid::Polyhedron(pa), Solid::Polyhedron(pb)) => {
-            let pair = Placed::new(a, b, b_in_a);
-            match gjk::decide(&pair, tol) {
-                Verdict::Apart(_) => false,
-                Verdict::Overlap => true,
-                Verdict::Undecided(_) => sat::max_separation(pa, pb, &pair.rotation, &d, -tol).0 < -tol,
-            }
-        }
-        (
-            Solid::Polyhedron(_)
-            | Solid::Sphere(_)
-            | Solid::Spherocylinder(_)
-            | Solid::Ellipsoid(_)
-            | Solid::Superball(_),
-            _,
-        ) => {
-            let pair = Placed::new(a, b, b_in_a);
-            match gjk::decide(&pair, tol) {
-                Verdict::Apart(_) => false,
-                Verdict::Overlap => true,
-                Verdict::Undecided(n) => {
-                    let enough = -tol + pair.rounding();
-                    ascent::ascend(&pair, n, enough).0 < enough
+            let sat = |pair: &Placed| sat::max_separation(pa, pb, &pair.rotation, &d, -tol);
+            let (s, n) = if sat_work(pa, pb) <= SAT_FIRST_WORK {
+                sat(&pair)
+            } else {
+                match gjk::decide(&pair, tol) {
+                    Verdict::Apart(n) => (f64::INFINITY, n),
+                    Verdict::Overlap => return true,
+                    Verdict::Undecided(_) => sat(&pair),
                 }
-            }
+            };
+            (s >= -tol).then_some(n)
         }
+        _ => match gjk::decide(&pair, tol) {
+            Verdict::Apart(n) => Some(n),
+            Verdict::Overlap => return true,
+            Verdict::Undecided(n) => {
+                let enough = -tol + pair.rounding();
+                let (s, n) = ascent::ascend(&pair, n, enough);
+                (s >= enough).then_some(n)
+            }
+        },
+    };
+    match verdict {
+        Some(n) => {
+            *hint = Some(n);
+            false
+        }
+        None => true,
     }
+}
+
+/// The dot products of the complete separating-axis test of `a` and `b`.
+fn sat_work(a: &Polyhedron, b: &Polyhedron) -> usize {
+    let (faces_a, faces_b) = (a.face_normals().len(), b.face_normals().len());
+    faces_a * b.vertices().len() + faces_b * a.vertices().len() + a.edges().len() * b.edges().len()
 }
 
 /// The signed separation δ of `a` and `b` (placed in `a`'s frame by
