@@ -18,6 +18,7 @@
 //!
 //! This crate does geometry only: no randomness, threads or files.
 
+mod carlson;
 mod error;
 pub mod overlap;
 pub mod polyhedron;

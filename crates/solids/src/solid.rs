@@ -127,9 +127,11 @@ impl Solid {
         }
     }
 
-    /// The surface area in closed form, where this crate has one (not yet
-    /// for ellipsoids and superballs, whose areas are elliptic or numerical
-    /// integrals).
+    /// The surface area in closed form, where this crate has one: for
+    /// ellipsoids 4π·abc·R_G(a⁻², b⁻², c⁻²) (DLMF 19.33.1) with Carlson's
+    /// R_G to full precision; `None` for superballs, whose area is an
+    /// integral with no closed form this crate evaluates (polygonising it
+    /// would not be exact).
     pub fn surface_area(&self) -> Option<f64> {
         use std::f64::consts::PI;
         match self {
@@ -138,7 +140,11 @@ impl Solid {
             Solid::Spherocylinder(s) => {
                 Some(4.0 * PI * s.radius.powi(2) + 4.0 * PI * s.radius * s.half_length)
             }
-            Solid::Ellipsoid(_) | Solid::Superball(_) => None,
+            Solid::Ellipsoid(e) => {
+                let [a, b, c] = [e.semi_axes.x, e.semi_axes.y, e.semi_axes.z];
+                Some(4.0 * PI * a * b * c * crate::carlson::rg(a.powi(-2), b.powi(-2), c.powi(-2)))
+            }
+            Solid::Superball(_) => None,
         }
     }
 

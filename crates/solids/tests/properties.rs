@@ -2,7 +2,7 @@
 //! closed forms written here independently (in terms of the edge length),
 //! V/E/F counts, equal edges, and the superball volume against quadrature.
 
-use densest_solids::{Archimedean, Platonic, Polyhedron, Solid, Superball, families};
+use densest_solids::{Archimedean, Ellipsoid, Platonic, Polyhedron, Solid, Superball, families};
 
 const PHI: f64 = 1.618_033_988_749_895;
 
@@ -246,4 +246,56 @@ fn superball_volume_matches_quadrature() {
     assert!((ball - 4.0 / 3.0 * std::f64::consts::PI).abs() < 1e-14);
     let octahedron = Solid::Superball(Superball::new(0.5).unwrap()).volume();
     assert!((octahedron - 4.0 / 3.0).abs() < 1e-14);
+}
+
+/// Ellipsoid areas against independent values: the sphere (4πr²), the
+/// prolate and oblate spheroids' closed forms to 1e-14, and a triaxial
+/// ellipsoid against a quadrature of the area element (Simpson in
+/// u = cos θ, the periodic trapezoid rule in φ) to 1e-10.
+#[test]
+fn ellipsoid_areas_match_independent_values() {
+    use std::f64::consts::PI;
+    let rel = |x: f64, y: f64| (x - y).abs() / y;
+    let area =
+        |a: f64, b: f64, c: f64| Solid::Ellipsoid(Ellipsoid::new(a, b, c).unwrap()).surface_area().unwrap();
+    for r in [0.5, 1.0, 3.0] {
+        assert!(rel(area(r, r, r), 4.0 * PI * r * r) < 1e-15, "sphere of radius {r}");
+    }
+    for (a, c) in [(1.0f64, 2.0f64), (0.3, 1.0), (1.0, 10.0)] {
+        // Prolate, a = b < c: 2πa²(1 + c/(a e) · asin e), e² = 1 − a²/c².
+        let e = (1.0 - (a / c) * (a / c)).sqrt();
+        let want = 2.0 * PI * a * a * (1.0 + c / (a * e) * e.asin());
+        for got in [area(a, a, c), area(c, a, a), area(a, c, a)] {
+            assert!(rel(got, want) < 1e-14, "prolate {a}, {c}: {got} against {want}");
+        }
+    }
+    for (a, c) in [(2.0f64, 1.0f64), (1.0, 0.3), (10.0, 1.0)] {
+        // Oblate, a = b > c: 2πa²(1 + (1 − e²)/e · atanh e), e² = 1 − c²/a².
+        let e = (1.0 - (c / a) * (c / a)).sqrt();
+        let want = 2.0 * PI * a * a * (1.0 + (1.0 - e * e) / e * e.atanh());
+        for got in [area(a, a, c), area(c, a, a), area(a, c, a)] {
+            assert!(rel(got, want) < 1e-14, "oblate {a}, {c}: {got} against {want}");
+        }
+    }
+    let (a, b, c) = (1.0, 0.5, 2.0);
+    let element = |u: f64, phi: f64| {
+        let s2 = 1.0 - u * u;
+        (b * b * c * c * s2 * phi.cos().powi(2)
+            + a * a * c * c * s2 * phi.sin().powi(2)
+            + a * a * b * b * u * u)
+            .sqrt()
+    };
+    let (nu, nphi) = (4000, 256);
+    let h = 2.0 / nu as f64;
+    let mut quadrature = 0.0;
+    for j in 0..nphi {
+        let phi = 2.0 * PI * j as f64 / nphi as f64;
+        let mut simpson = element(-1.0, phi) + element(1.0, phi);
+        for i in 1..nu {
+            simpson += if i % 2 == 1 { 4.0 } else { 2.0 } * element(-1.0 + i as f64 * h, phi);
+        }
+        quadrature += simpson * h / 3.0 * 2.0 * PI / nphi as f64;
+    }
+    assert!(rel(area(a, b, c), quadrature) < 1e-10, "triaxial: {} against {quadrature}", area(a, b, c));
+    assert_eq!(Solid::Superball(Superball::new(1.5).unwrap()).surface_area(), None);
 }
