@@ -91,6 +91,9 @@ impl Separation {
 /// assert!(overlaps(&cube, &cube, &Pose::translation(0.99 * edge, 0.0, 0.0)));
 /// ```
 pub fn overlaps(a: &Solid, b: &Solid, b_in_a: &Pose) -> bool {
+    if let (Solid::Sphere(ball_a), Solid::Sphere(ball_b)) = (a, b) {
+        return balls_overlap(ball_a.radius, ball_b.radius, b_in_a);
+    }
     let tol = CONTACT_TOLERANCE * a.circumradius().max(b.circumradius());
     overlaps_within(a, b, b_in_a, tol)
 }
@@ -126,6 +129,9 @@ const SAT_FIRST_WORK: usize = 100;
 /// Whether the separation is below −`tol`, trying the axis in `hint` first
 /// and storing there the axis of an *apart* answer where one is known.
 fn decide(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64, hint: &mut Option<Vec3>) -> bool {
+    if let (Solid::Sphere(ball_a), Solid::Sphere(ball_b)) = (a, b) {
+        return b_in_a.translation.vector.norm() < ball_a.radius + ball_b.radius - tol;
+    }
     let d = b_in_a.translation.vector;
     let reach = a.circumradius() + b.circumradius();
     let distance_squared = d.norm_squared();
@@ -222,6 +228,14 @@ fn witnessed(pair: &Placed, distance: f64, normal: Vec3) -> Separation {
     let on_a = pair.a.support_point(&normal);
     let on_b = pair.offset + pair.rotation * pair.b.support_point(&pair.rotation.tr_mul(&-normal));
     Separation { distance, normal, on_a, on_b }
+}
+
+/// Two balls at the touching tolerance of [`overlaps`]: the distance of the
+/// centres against the radii, before anything else.
+#[inline]
+fn balls_overlap(ra: f64, rb: f64, b_in_a: &Pose) -> bool {
+    let tol = CONTACT_TOLERANCE * ra.max(rb);
+    b_in_a.translation.vector.norm() < ra + rb - tol
 }
 
 /// A sphere or spherocylinder as (radius, half length of its axis along z).
