@@ -143,8 +143,18 @@ fn decide(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64, hint: &mut Option<Vec3>
         return true;
     }
     if let (Some(ra), Some(rb)) = (as_round(a), as_round(b)) {
-        return round_separation(ra, rb, b_in_a).distance < -tol;
+        return round_overlap(ra, rb, b_in_a, tol);
     }
+    general(a, b, b_in_a, tol, hint)
+}
+
+/// [`decide`] past the closed forms: the certificates of GJK, EPA, the
+/// separating-axis test and the ascent. Kept out of line, so that the large
+/// stack frame of EPA's polytope is not set up for the pairs decided above.
+#[inline(never)]
+fn general(a: &Solid, b: &Solid, b_in_a: &Pose, tol: f64, hint: &mut Option<Vec3>) -> bool {
+    let d = b_in_a.translation.vector;
+    let reach = a.circumradius() + b.circumradius();
     let pair = Placed::new(a, b, b_in_a);
     if let Some(n) = *hint
         && pair.separation_along(&n).0 >= -tol + pair.rounding()
@@ -245,6 +255,25 @@ fn as_round(s: &Solid) -> Option<(f64, f64)> {
         Solid::Spherocylinder(capsule) => Some((capsule.radius, capsule.half_length)),
         Solid::Polyhedron(_) | Solid::Ellipsoid(_) | Solid::Superball(_) => None,
     }
+}
+
+/// Whether spheres or spherocylinders, each as (radius, half length),
+/// overlap by more than `tol`: the squared distance of their axis segments
+/// against (r_a + r_b − tol)², with no square root or normal.
+#[inline]
+fn round_overlap((ra, ha): (f64, f64), (rb, hb): (f64, f64), b_in_a: &Pose, tol: f64) -> bool {
+    let d = b_in_a.translation.vector;
+    let (qa, qb) = round::nearest_on_segments(Vec3::zeros(), Vec3::z(), ha, d, z_axis(b_in_a), hb);
+    let reach = ra + rb - tol;
+    reach > 0.0 && (qb - qa).norm_squared() < reach * reach
+}
+
+/// R(q)·z, the third column of the rotation matrix of B's pose.
+#[inline]
+fn z_axis(b_in_a: &Pose) -> Vec3 {
+    let q = b_in_a.rotation.quaternion();
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    Vec3::new(2.0 * (x * z + w * y), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y))
 }
 
 /// Spheres and spherocylinders, each as (radius, half length): the distance
