@@ -74,7 +74,10 @@ pub(crate) fn expand_flat(pair: &Placed, triangle: &[Vec3; 3], tol: f64, margin:
 }
 
 /// Grows the convex polytope of points `start` and triangles `triangles`
-/// (which holds the origin; any orientation) until a certificate.
+/// (which holds the origin; any orientation) until a certificate. Out of
+/// line: its fixed-capacity polytope is a large stack frame that the GJK
+/// steps before it should not set up.
+#[inline(never)]
 fn grow(pair: &Placed, start: &[Vec3], triangles: &[[usize; 3]], tol: f64, margin: f64) -> Verdict {
     let mut points = [Vec3::zeros(); MAX_POINTS];
     points[..start.len()].copy_from_slice(start);
