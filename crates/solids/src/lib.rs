@@ -5,7 +5,8 @@
 //! [`Polyhedron`] (from vertices, or one of the named families in
 //! [`families`]), a [`Sphere`], a [`Spherocylinder`], an [`Ellipsoid`] or a
 //! [`Superball`]. Its volume, circumradius and inradius are exact closed
-//! forms. A body is placed by a [`Pose`], x_world = R(q)·x_body + r, with
+//! forms, and so is its surface area except for superballs (ellipsoids
+//! through Carlson's elliptic integral R_G). A body is placed by a [`Pose`], x_world = R(q)·x_body + r, with
 //! q = (w, x, y, z) a unit quaternion.
 //!
 //! [`overlaps`] decides whether two solids overlap, one placed in the
@@ -14,7 +15,9 @@
 //! larger circumradius. Every fast path decides by a certificate with
 //! rounding bounds (a separating plane with margin, or a ball in both
 //! bodies); see [`overlap`] for the tangency band within which the test is
-//! conservative. [`separation`] returns δ and the separating direction.
+//! conservative. [`separation`] returns δ and the separating direction;
+//! [`overlaps_with_hint`] gives the same answers, trying first the axis a
+//! caller kept from the pair's last *apart* answer.
 //!
 //! This crate does geometry only: no randomness, threads or files.
 
