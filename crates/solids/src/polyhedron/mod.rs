@@ -177,6 +177,17 @@ impl Polyhedron {
         }
     }
 
+    /// How far `p` lies inside: the smallest distance from it to a face
+    /// plane, negative outside.
+    #[inline]
+    pub(crate) fn depth(&self, p: &Vec3) -> f64 {
+        self.normals
+            .iter()
+            .zip(&self.offsets)
+            .map(|(n, offset)| offset - n.dot(p))
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// The lowest and highest value of `n · v` over the vertices.
     #[inline]
     pub(crate) fn extent(&self, n: &Vec3) -> (f64, f64) {
