@@ -9,10 +9,11 @@
 //! centres do not overlap, so the reported density is always that of a
 //! valid packing.
 
-use crate::contacts::{CONTACT_TOL, Geometry, NEAR, analyse, contact_thresholds, near_constraints};
+use crate::contacts::{Geometry, NEAR, analyse, contact_thresholds, near_constraints};
 use crate::container::Container;
 use crate::packing::{Disk, Packing, StopReason};
 use crate::polish::{POLISH_MAX_N, SLP_MAX_N, certify, polish, slp};
+use densest_space::CONTACT_TOLERANCE;
 
 /// An unpolished packing's rattlers: disks that received less than this
 /// fraction of the mean normal momentum in the last window of collisions.
@@ -83,9 +84,9 @@ pub(crate) fn finish_packing(
     // distribution if there is one, else below the resolution of the
     // dynamics (a multiple of its distance to jamming).
     let tol = if polished {
-        CONTACT_TOL
+        CONTACT_TOLERANCE
     } else {
-        threshold.unwrap_or(resolution).clamp(CONTACT_TOL, MAX_RESOLUTION)
+        threshold.unwrap_or(resolution).clamp(CONTACT_TOLERANCE, MAX_RESOLUTION)
     };
     let (contacts, mut rattlers, min_gap) = analyse(container, &final_pos, &s, r_final, tol);
     if let (false, Some(load)) = (polished, load) {
@@ -143,7 +144,7 @@ fn points(container: Container, pos: &[[f64; 2]], collisions: u64, stop: StopRea
         phi_dynamics: 0.0,
         contacts: Vec::new(),
         rattlers: (0..pos.len()).collect(),
-        contact_tol: CONTACT_TOL,
+        contact_tol: CONTACT_TOLERANCE,
         min_noncontact_gap: NEAR,
         collisions,
         polished: false,

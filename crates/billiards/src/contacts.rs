@@ -42,8 +42,6 @@ pub struct Contact {
 
 /// Relative gap within which constraints are collected.
 pub(crate) const NEAR: f64 = 0.05;
-/// Contact tolerance after a successful polish (the paper's criterion).
-pub const CONTACT_TOL: f64 = 1e-12;
 
 /// The container and the disk sizes a set of constraints is measured in.
 pub(crate) struct Geometry<'a> {

@@ -37,7 +37,8 @@
 //! *polished*: the contact network is identified from the gap distribution,
 //! and a Gauss–Newton solve (minimum-norm steps by CGLS) makes every contact
 //! exact, which moves the density to the jammed optimum of that network to
-//! ~1e-13; contacts are identified at `d(1 + 1e-12)` as in the paper, and
+//! ~1e-13; contacts are identified at `d(1 + 1e-12)` as in the paper
+//! (`densest_space::CONTACT_TOLERANCE`, the touching tolerance of the shapes), and
 //! rattlers are the disks whose contact directions do not surround them.
 //! Larger packings keep the configuration of the dynamics: contacts are the
 //! gaps below the clear jump of the gap distribution or, failing one, below
@@ -88,7 +89,7 @@ pub mod start;
 mod trajectories;
 mod window;
 
-pub use contacts::{CONTACT_TOL, Contact, ContactKind, analyse};
+pub use contacts::{Contact, ContactKind, analyse};
 pub use container::{Container, Frame, Wall};
 pub use grains::{
     CRYSTAL_MIN_NEIGHBOURS, CRYSTAL_PSI6, GRAIN_ANGLE_DEG, GrainThresholds, Grains, MIN_GRAIN,

@@ -9,7 +9,8 @@
 //! step the minimum-norm least-squares solution by CGLS, make the contacts
 //! exact.
 
-use crate::contacts::{CONTACT_TOL, Contact, ContactKind, Geometry, near_constraints};
+use crate::contacts::{Contact, ContactKind, Geometry, near_constraints};
+use densest_space::CONTACT_TOLERANCE;
 
 /// Largest disk count for which the Gauss–Newton polish runs (its CGLS
 /// solves cost about n² operations: a minute at n = 2000).
@@ -237,7 +238,7 @@ pub(crate) fn certify(geo: &Geometry, pos: &[[f64; 2]], r: f64, contacts: &[Cont
     let rho = lp.add_var(1.0, (0.0, 1.0));
     for c in contacts {
         let (_, _, dr) = geo.eval(c, pos, r);
-        for gi in geo.holding_directions(c, pos, r, CONTACT_TOL) {
+        for gi in geo.holding_directions(c, pos, r, CONTACT_TOLERANCE) {
             let terms = contact_terms(c, gi, dr, rho, &vars);
             lp.add_constraint(terms.as_slice(), ComparisonOp::Ge, 0.0);
         }

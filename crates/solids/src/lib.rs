@@ -23,7 +23,7 @@ pub mod overlap;
 pub mod polyhedron;
 mod solid;
 
-pub use densest_shapes::CONTACT_TOLERANCE;
+pub use densest_space::CONTACT_TOLERANCE;
 pub use error::SolidError;
 pub use overlap::{Separation, overlaps, overlaps_within, separation};
 pub use polyhedron::families::{self, Archimedean, Platonic};

@@ -16,6 +16,7 @@
 //! - Supercells ([`Space::hermite_normal_forms`]): every sublattice of
 //!   index `m`, as an integer matrix in Hermite normal form.
 //! - [`wrap_unit`], [`nearest_integer`]: fractional coordinates modulo 1.
+//! - [`CONTACT_TOLERANCE`]: when two bodies touch, relative to their size.
 //!
 //! The crate has no randomness, threads or files: moves that draw random
 //! numbers live with the search.
@@ -42,6 +43,7 @@ mod motion3;
 mod reduce2;
 mod reduce3;
 mod space;
+mod tolerance;
 
 pub use hermite::{coset_representatives, hermite_normal_forms_2d, hermite_normal_forms_3d};
 pub use images::{CofactorNorms, ImageRange, ceil_int, floor_int, nearest_integer, wrap_unit};
@@ -51,3 +53,4 @@ pub use motion3::Motion3;
 pub use reduce2::{MAX_REDUCTION_STEP, lagrange_gauss};
 pub use reduce3::greedy_reduce;
 pub use space::{D2, D3, Reduction, Space};
+pub use tolerance::CONTACT_TOLERANCE;

@@ -66,14 +66,9 @@ pub(crate) use solid::Solid;
 use spiked::{Spiked, spiked_overlap};
 use star::{Star, stars_overlap};
 
-/// Touching tolerance, relative to the larger circumradius of the pair.
-///
-/// Two shapes whose boundaries interpenetrate by less than this (times the
-/// size) count as touching, not overlapping. It sits a few thousand ulps above
-/// the rounding error of the closed-form tests for unit-size shapes (about
-/// 1e-15 per operation) so that exactly jammed contacts are accepted, and far
-/// below the 1e-9 gaps that the optimizer resolves.
-pub const CONTACT_TOLERANCE: f64 = 1e-12;
+/// The touching tolerance ([`densest_space::CONTACT_TOLERANCE`], where its
+/// size is justified), re-exported so that every user of shapes has it.
+pub use densest_space::CONTACT_TOLERANCE;
 
 /// Fraction of the sum of circumradii below which the centroid distance
 /// skips the hull test ([`crate::hull`]): on the bench's uniform poses of the

@@ -38,7 +38,7 @@ mod sat;
 mod simplex;
 mod support;
 
-pub use densest_shapes::CONTACT_TOLERANCE;
+pub use densest_space::CONTACT_TOLERANCE;
 
 use gjk::Verdict;
 use support::Placed;
