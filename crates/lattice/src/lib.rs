@@ -38,7 +38,7 @@ pub use curve::{
 };
 pub use error::LatticeError;
 pub use lattice::{Lattice2, Lattice3, LatticeKind};
-pub use plane::{CONTACT_TOLERANCE, PLANE_TOLERANCE, PlanePacking, plane_packing, plane_packing_at};
+pub use plane::{PLANE_TOLERANCE, PlanePacking, SHORTEST_VECTOR_TOLERANCE, plane_packing, plane_packing_at};
 pub use spheroid::{SPACE_TOLERANCE, SpacePacking, spheroid_packing, spheroid_packing_at};
 
 #[cfg(test)]

@@ -26,9 +26,14 @@ use std::f64::consts::PI;
 /// one returned by more than this fraction of `f`.
 pub const PLANE_TOLERANCE: f64 = 1e-13;
 
-/// Relative tolerance below which two lattice vectors count as touching
-/// (both at the minimum of the gauge) when contacts are counted.
-pub const CONTACT_TOLERANCE: f64 = 1e-9;
+/// Relative excess over the optimal scale within which a lattice vector
+/// counts as a shortest one (in the body's gauge), i.e. as a contact of the
+/// body with its image. Not a touching tolerance between outlines: it
+/// compares the scales at which vectors bring images into contact. A
+/// thousand times the searches' stopping gaps ([`PLANE_TOLERANCE`],
+/// [`crate::SPACE_TOLERANCE`]), so that the vectors tied at the optimum,
+/// which the search leaves unequal by up to that gap, are all counted.
+pub const SHORTEST_VECTOR_TOLERANCE: f64 = 1e-9;
 
 /// Relative Lipschitz slack below which an interval is solved exactly.
 const REFINE_SLACK: f64 = 1e-7;
@@ -134,7 +139,7 @@ fn root_bound<B: Body2>(body: &B, lattice: &Lattice2) -> f64 {
 fn finish<B: Body2>(ctx: &Plane<'_, B>, omega: f64, f: f64, buf: &mut Vec<(Vec2, f64)>) -> PlanePacking {
     // rem_euclid of a tiny negative angle rounds to π itself.
     let omega = if omega >= PI - 4.0 * f64::EPSILON { 0.0 } else { omega };
-    ctx.scan(omega, f * (1.0 + CONTACT_TOLERANCE), buf);
+    ctx.scan(omega, f * (1.0 + SHORTEST_VECTOR_TOLERANCE), buf);
     let contacts = buf.iter().flat_map(|&(r, _)| [r, -r]).collect();
     let scale = 0.5 * f;
     PlanePacking { phi: scale * scale * ctx.body.area() / ctx.lattice.covolume(), omega, scale, contacts }

@@ -179,7 +179,7 @@ fn root_bound(p: &Problem<'_>) -> f64 {
 
 fn finish(p: &Problem<'_>, n: Vector3<f64>, t: f64, cubic: bool) -> SpacePacking {
     let mut buf = Vec::new();
-    p.scan(&n, t * (1.0 + crate::plane::CONTACT_TOLERANCE), &mut buf);
+    p.scan(&n, t * (1.0 + crate::plane::SHORTEST_VECTOR_TOLERANCE), &mut buf);
     let contacts = buf.iter().flat_map(|&(r, _)| [r, -r]).collect();
     let axis = if cubic {
         let mut a = [n.x.abs(), n.y.abs(), n.z.abs()];
