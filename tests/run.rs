@@ -519,6 +519,9 @@ fn a_run_names_the_structure_of_what_it_found() {
     let out = densest(&["verify", "target/test-out/pent-structure/best.json"]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("primitive basis     2") && text.contains("certified jammed    yes"), "{text}");
+    // Which gap each contact count used: verify's own, the structure's.
+    assert!(text.contains("(boundaries within 1e-9 circumradii)"), "{text}");
+    assert!(text.contains("(outlines within 1e-7 circumradii)"), "{text}");
     // The octagon's lattice found with N = 4 is a 1-particle packing.
     let v = run_json(&[
         "tests/inputs/octagon_short.toml",

@@ -115,5 +115,5 @@ pub use polish::{Polish, Polished, polish};
 pub use schedule::{FineTune, Schedule, Stage};
 pub use search::{SeedSearch, search, search_from_random};
 pub use start::{StartKind, random_start};
-pub use structure::{PlaneGroup, Structure, StructureTolerances, structure};
+pub use structure::{PlaneGroup, STRUCTURE_CONTACT_GAP, Structure, StructureTolerances, structure};
 pub use supercell::{supercell, supercell_starts, supercells};

@@ -38,6 +38,12 @@ use nalgebra::Matrix2;
 /// two bodies and the strain add up to about 1.5 (measured); 3 leaves room.
 const SECOND_ORDER: f64 = 3.0;
 
+/// Depth, relative to the circumradius, to which two features may already
+/// interpenetrate and still be linearised as a contact: a thousand times the
+/// touching tolerance, so that no contact the search or the rounding left
+/// slightly closed is dropped from the linear programs.
+const CONTACT_DEPTH_KEPT: f64 = 1e-9;
+
 /// The second-order error bound of a step, in units of `rho²/R`:
 /// [`SECOND_ORDER`], times `R / r` for the smallest concave arc of radius
 /// `r < R`. Moving a point inside a concave arc sideways by `rho` takes it
@@ -547,7 +553,7 @@ pub fn polish(
         out.iterations += 1;
         // Contacts a step of size rho could close (with room to spare).
         let cutoff = 8.0 * rho;
-        let below = 1e-9 * radius;
+        let below = CONTACT_DEPTH_KEPT * radius;
         // Second-order error of the linearised contacts after a step of
         // size rho: measured at about 1.5 rho²/R on jammed polygons.
         let margin = second_order(&features, radius) * rho * rho / radius;
@@ -657,7 +663,7 @@ pub(crate) fn first_order_residual(shape: &Shape, packing: &Packing, contact_tol
     current.wrap();
     current.reduce();
     let near = Neighbourhood::new(&current, radius);
-    let (cutoff, below) = (contact_tolerance * radius, 1e-9 * radius);
+    let (cutoff, below) = (contact_tolerance * radius, CONTACT_DEPTH_KEPT * radius);
     let mut contacts = Vec::new();
     near_contacts(&features, &near, cutoff, below, &mut contacts);
     // The unknowns in units of the box: displacement R, rotation 1, strain 1/2.

@@ -87,6 +87,18 @@ impl std::fmt::Display for PlaneGroup {
     }
 }
 
+/// Default of [`StructureTolerances::contact`]: outlines within this
+/// fraction of the circumradius are in contact for the structure (its
+/// contacts per particle, rattlers and jamming certificate). Looser than the
+/// contact count of `densest verify` (1e-9, which reports the pairs the
+/// polish closed to ~1e-12): the contacts here feed the certificate, which
+/// must see every contact that may hold the packing, also in a packing the
+/// polish left short of exact contact (a missed contact makes a jammed
+/// packing look free). Both are far below any gap a packing leaves open on
+/// purpose. The structures stored in the committed packing files were found
+/// at this value.
+pub const STRUCTURE_CONTACT_GAP: f64 = 1e-7;
+
 /// Tolerances of [`structure`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct StructureTolerances {
@@ -109,7 +121,7 @@ pub struct StructureTolerances {
 
 impl Default for StructureTolerances {
     fn default() -> StructureTolerances {
-        StructureTolerances { position: 1e-6, angle: 1e-6, contact: 1e-7, certificate: 1e-6 }
+        StructureTolerances { position: 1e-6, angle: 1e-6, contact: STRUCTURE_CONTACT_GAP, certificate: 1e-6 }
     }
 }
 

@@ -18,6 +18,7 @@ use crate::input::packing_file::{
 use crate::input::shape_file::parse_shape;
 use anyhow::Result;
 use clap::Args;
+use densest_asc::STRUCTURE_CONTACT_GAP;
 use densest_shapes::{CONTACT_TOLERANCE, Shape, gap, overlaps_within};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -34,7 +35,11 @@ pub struct VerifyArgs {
 
 /// Pairs whose boundaries come within this fraction of the circumradius are
 /// counted as contacts: far above the ~1e-12 to which the polishing stage
-/// closes contacts, far below any gap a packing leaves open on purpose.
+/// closes contacts, far below any gap a packing leaves open on purpose. The
+/// structure's contacts are counted at the looser
+/// [`STRUCTURE_CONTACT_GAP`] (1e-7), since they feed its jamming
+/// certificate, which must see every contact that may hold the packing;
+/// the report prints both.
 pub const CONTACT_GAP: f64 = 1e-9;
 
 /// Most particles per cell whose structure `verify` computes: its symmetry
@@ -199,7 +204,10 @@ fn print_structure(s: &StructureJson) {
         yes(s.centrally_symmetric_particle)
     );
     println!("  convex particle     {}", yes(s.convex));
-    println!("  contacts/particle   {:.3}, rattlers {}", s.contacts_per_particle, s.rattlers);
+    println!(
+        "  contacts/particle   {:.3} (outlines within {STRUCTURE_CONTACT_GAP:e} circumradii), rattlers {}",
+        s.contacts_per_particle, s.rattlers
+    );
     let residual = s.residual.map_or("not solved".to_string(), |r| format!("{r:.3e}"));
     println!("  certified jammed    {} (first-order residual {residual})", yes(s.certified));
 }
