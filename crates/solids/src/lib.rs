@@ -27,7 +27,7 @@ pub mod overlap;
 pub mod polyhedron;
 mod solid;
 
-pub use densest_shapes::CONTACT_TOLERANCE;
+pub use densest_space::CONTACT_TOLERANCE;
 pub use error::SolidError;
 pub use overlap::{
     SeparatingAxisHint, Separation, overlaps, overlaps_with_hint, overlaps_within, separation,
