@@ -125,7 +125,11 @@ fn expected(file: &str) -> Expected {
         "sphere.toml" => round(4.0 / 3.0 * PI, Some(4.0 * PI), 1.0, 1.0),
         // Radius 1, cylinder length 2·aspect = 4.
         "spherocylinder.toml" => round(PI * (4.0 / 3.0 + 4.0), Some(4.0 * PI + 2.0 * PI * 4.0), 3.0, 1.0),
-        "ellipsoid.toml" => round(4.0 / 3.0 * PI * s3, None, s3, 1.0),
+        // Prolate spheroid a = b = 1, c = √3: S = 2π(1 + (c/e)·asin e), e = √(1 − 1/c²).
+        "ellipsoid.toml" => {
+            let e = (2.0f64 / 3.0).sqrt();
+            round(4.0 / 3.0 * PI * s3, Some(2.0 * PI * (1.0 + s3 / e * e.asin())), s3, 1.0)
+        }
         // 8 Γ(1 + 1/2p)³ / Γ(1 + 3/2p) = 8 Γ(4/3)³ / Γ(2); corners at 3^(1/2 − 1/2p).
         "superball.toml" => {
             let gamma_4_3: f64 = 0.892_979_511_569_249_2;
