@@ -74,7 +74,11 @@ def main(packing_path, gsd_path):
     exact = packing["shape"]["area"]
     assert abs(area - exact) <= 0.01 * exact, (area, exact)
     stored = json.loads(f.log["densest/packing_json"])
-    assert stored == packing, "log/densest/packing_json differs from the packing file"
+    # `convert` stores φ recomputed from the exact area (it may differ from
+    # the file's stated φ in the last place); everything else is the file's.
+    assert abs(stored.pop("phi") - packing["phi"]) <= 1e-12, "log/densest/packing_json: phi"
+    assert stored == {k: v for k, v in packing.items() if k != "phi"}, \
+        "log/densest/packing_json differs from the packing file"
     assert f.particles.types == [packing["shape"]["family"]]
     overlaps = float32_overlaps(f, packing)
     assert overlaps == 0, f"the float32 values overlap: {overlaps} pairs"
